@@ -1,18 +1,33 @@
-/* cmd_dsb.c: `ewdls-query dsb --phi LIST`: bulk short-time self-diffusion D_b^s/D0
- * from the two semi-empirical fits of THEORY.md §6 (src/experiment, eq. 9 of
- * docs/derivations/experiment.md).  Path (docs/query.md): closed forms.  The
- * near-wall ratios <D^s>_kappa/D_b^s need G2 from the generator and are added
- * with the G2 tables. */
+/* cmd_dsb.c: `ewdls-query dsb --phi LIST [--kd LIST]`: bulk short-time self-diffusion
+ * D_b^s/D0 from the two semi-empirical fits of THEORY.md §6 (src/experiment, eq. 9 of
+ * docs/derivations/experiment.md) and, with --kd, the near-wall ratios
+ *   <D^s_perp,par>_kappa / D_b^s,  <D^s>_kappa/D0 = G1(kd) + phi G2(kd) + O(phi^2)
+ * (THEORY.md §4), G1 and G2 as `ewdls-query g` gets them (query_g_values).
+ * Path (docs/query.md): closed forms; G1 direct, G2 from the /self table. */
 #include <stdlib.h>
 
+#include "ewdls_average.h"
 #include "ewdls_experiment.h"
+#include "ewdls_g2.h"
 #include "query_common.h"
 
 static const char PROG[] = "ewdls-query dsb";
 
+/* Above this phi the first-order virial ratios are only indicative: the O(phi^2)
+ * term of <D^s>_kappa is not known here (at phi = 0.25 the bulk fit's own phi^2
+ * and phi^3 terms already change D_b^s by 4%, eq. 9). */
+#define DSB_WARN_PHI 0.25
+/* The fits of eq. 9 are quoted up to phi = 0.5 (Riest et al. 2015); phi < 0.5 here. */
+#define DSB_MAX_PHI 0.5
+
+/* Columns of the --kd table (wall_names below). */
+enum { COL_DS = 4, COL_RATIO = 6, COL_DS_ERR = 10, COL_RATIO_ERR = 12, NCOL = 16 };
+
 int query_cmd_dsb(int argc, char **argv) {
   ewdls_cli_option opts[] = {
-      {"phi", 1, "LIST", "volume fractions: a,b,c or start:stop:step (0 <= phi <= 0.5)", NULL},
+      {"phi", 1, "LIST", "volume fractions: a,b,c or start:stop:step (0 <= phi < 0.5)", NULL},
+      {"kd", 1, "LIST", "kappa d values (1e-3 <= kd <= 1e3): add the near-wall ratios", NULL},
+      EWDLS_CLI_OPT_ERRORS,
       EWDLS_CLI_OPT_FORMAT,
       QUERY_OPT_DB,
   };
@@ -20,42 +35,88 @@ int query_cmd_dsb(int argc, char **argv) {
   int s, errors, rc = 0;
   ewdls_format fmt;
   {
-    const int r = ewdls_cli_begin(argc, argv, PROG, opts, nopts, "ewdls-query dsb --phi LIST [--format FMT] [--db FILE]",
-                         "Bulk short-time self-diffusion of hard spheres D_b^s/D0 =\n"
-                         "1 - 1.8315 phi (1 + 0.12 phi - c phi^2): c = 0.65 (Abade et al. 2011,\n"
-                         "column Dsb_Abade2011) and c = 0.70 (Riest et al. 2015, column\n"
-                         "Dsb_Riest2015).  The near-wall ratios <D^s>_kappa/D_b^s need G2 and\n"
-                         "come with the G2 tables of the generator.");
+    const int r = ewdls_cli_begin(
+        argc, argv, PROG, opts, nopts, "ewdls-query dsb --phi LIST [--kd LIST] [--errors] [--format FMT] [--db FILE]",
+        "Bulk short-time self-diffusion of hard spheres D_b^s/D0 =\n"
+        "1 - 1.8315 phi (1 + 0.12 phi - c phi^2): c = 0.65 (Abade et al. 2011,\n"
+        "column Dsb_Abade2011) and c = 0.70 (Riest et al. 2015, column\n"
+        "Dsb_Riest2015).  With --kd, one row per (kd, phi) with the near-wall\n"
+        "<D^s>_kappa/D0 = G1 + phi G2 (Ds_perp, Ds_par; first order in phi, G2 from\n"
+        "the database) and the ratios <D^s>_kappa/D_b^s for both fits\n"
+        "(perp_Abade2011, par_Abade2011, perp_Riest2015, par_Riest2015).  Errors\n"
+        "(--errors) are those of G1, G2; the omitted O(phi^2) is not included, and\n"
+        "phi > 0.25 gives a warning on stderr.");
     if (r >= 0) return r;
   }
-  double *phi = NULL;
-  size_t n = 0;
+  double *phi = NULL, *kd = NULL;
+  size_t n = 0, nk = 0;
   ewdls_db *db = NULL;
   ewdls_cli_table *t = NULL;
+  ewdls_average_workspace *w = NULL;
+  ewdls_g2_table *g2 = NULL;
   if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
   if (!ewdls_cli_value(opts, nopts, "phi")) {
     s = ewdls_status_set(EWDLS_EINVAL, "--phi: required");
     goto fail;
   }
   if ((s = ewdls_cli_parse_list("--phi", ewdls_cli_value(opts, nopts, "phi"), 0.0, &phi, &n))) goto fail;
-  for (size_t i = 0; i < n; i++)
-    if (!(phi[i] <= 0.5)) {
-      s = ewdls_status_set(EWDLS_EINVAL, "--phi: %g above 0.5, the range of the fits", phi[i]);
+  double phi_max = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    if (!(phi[i] < DSB_MAX_PHI)) {
+      s = ewdls_status_set(EWDLS_EINVAL, "--phi: %g not below %g, the range of the fits", phi[i], DSB_MAX_PHI);
+      goto fail;
+    }
+    if (phi[i] > phi_max) phi_max = phi[i];
+  }
+  const char *kd_text = ewdls_cli_value(opts, nopts, "kd");
+  if (kd_text && (s = ewdls_cli_parse_list("--kd", kd_text, 0.0, &kd, &nk))) goto fail;
+  for (size_t k = 0; k < nk; k++)
+    if (!(kd[k] >= 1e-3 && kd[k] <= 1e3)) { /* the range of `ewdls-query g` */
+      s = ewdls_status_set(EWDLS_EINVAL, "--kd: %g outside the supported range [1e-3, 1e3]", kd[k]);
       goto fail;
     }
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  const char *names[] = {"phi", "Dsb_Abade2011", "Dsb_Riest2015"};
-  t = ewdls_cli_table_alloc(3, names);
-  if (!t) {
+  if (kd && (s = query_load_g2_table(db, &g2))) goto fail;
+  static const char *const bulk_names[] = {"phi", "Dsb_Abade2011", "Dsb_Riest2015"};
+  static const char *const wall_names[] = {
+      "kd", "phi", "Dsb_Abade2011", "Dsb_Riest2015", "Ds_perp", "Ds_par", "perp_Abade2011", "par_Abade2011",
+      "perp_Riest2015", "par_Riest2015", "Ds_perp_err", "Ds_par_err", "perp_Abade2011_err", "par_Abade2011_err",
+      "perp_Riest2015_err", "par_Riest2015_err"};
+  t = kd ? ewdls_cli_table_alloc(errors ? NCOL : COL_DS_ERR, wall_names) : ewdls_cli_table_alloc(3, bulk_names);
+  w = kd ? ewdls_average_workspace_alloc() : NULL;
+  if (!t || (kd && !w)) {
     s = ewdls_status_set(EWDLS_ENOMEM, "out of memory");
     goto fail;
   }
-  for (size_t i = 0; i < n; i++) {
-    double row[3] = {phi[i], 0.0, 0.0};
-    if ((s = ewdls_experiment_dsb(phi[i], EWDLS_DSB_ABADE2011, &row[1]))) goto bad_phi;
-    if ((s = ewdls_experiment_dsb(phi[i], EWDLS_DSB_RIEST2015, &row[2]))) goto bad_phi;
-    if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
+  for (size_t k = 0; k < (kd ? nk : 1); k++) {
+    double g[4] = {0}, ge[4] = {0}; /* G1_perp, G1_par, G2_perp, G2_par */
+    if (kd && (s = query_g_values(g2, kd[k], w, g, ge))) goto fail;
+    for (size_t i = 0; i < n; i++) {
+      double dsb[2];
+      if ((s = ewdls_experiment_dsb(phi[i], EWDLS_DSB_ABADE2011, &dsb[0]))) goto bad_phi;
+      if ((s = ewdls_experiment_dsb(phi[i], EWDLS_DSB_RIEST2015, &dsb[1]))) goto bad_phi;
+      if (!kd) {
+        const double row[3] = {phi[i], dsb[0], dsb[1]};
+        if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
+        continue;
+      }
+      /* <D^s>_kappa/D0 = G1 + phi G2 (THEORY.md §4); its error from those of G1, G2. */
+      const double ds[2] = {g[0] + phi[i] * g[2], g[1] + phi[i] * g[3]};
+      const double dse[2] = {ge[0] + phi[i] * ge[2], ge[1] + phi[i] * ge[3]};
+      double row[NCOL] = {kd[k], phi[i], dsb[0], dsb[1]};
+      for (int c = 0; c < 2; c++) { /* component: perp, par */
+        row[COL_DS + c] = ds[c], row[COL_DS_ERR + c] = dse[c];
+        for (int f = 0; f < 2; f++) { /* fit: Abade, Riest; D_b^s > 0.5 for phi < 0.5 (eq. 9) */
+          row[COL_RATIO + 2 * f + c] = ds[c] / dsb[f];
+          row[COL_RATIO_ERR + 2 * f + c] = dse[c] / dsb[f];
+        }
+      }
+      if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
+    }
   }
+  if (kd && phi_max > DSB_WARN_PHI)
+    fprintf(stderr, "%s: warning: --phi: %g above %g: the near-wall ratios are first order in phi\n", PROG, phi_max,
+            DSB_WARN_PHI);
   if ((s = ewdls_cli_table_print(t, stdout, fmt))) goto fail;
   goto done;
 bad_phi: {
@@ -66,8 +127,11 @@ bad_phi: {
 fail:
   rc = ewdls_cli_fail(PROG, s);
 done:
+  ewdls_g2_table_free(g2);
+  ewdls_average_workspace_free(w);
   ewdls_cli_table_free(t);
   ewdls_db_close(db);
+  free(kd);
   free(phi);
   return rc;
 }
