@@ -1,0 +1,151 @@
+/* ewdls_gamma.h: the first cumulant Gamma = Gamma1 + phi Gamma2 near the wall and all its
+ * parts, from the stored tables (analyst-facing layer of ewdls-query gamma / h2 /
+ * isosbestic / scene).
+ *
+ * Physics: THEORY.md §2-5; derivation of every formula below (and of the sign of the
+ * H_I term): docs/derivations/gamma.md.  Units (THEORY.md §1): kd = kappa d, qpar =
+ * Q_par d, qperp = Q_perp d, rates in D0/d^2, H in mu0 (per unit phi for the second
+ * virial terms), S dimensionless with the EWDLS normalisation S1 = exp(-kappa a).
+ *
+ *   w_perp = kd^2/4 + qperp^2,  w_par = qpar^2,
+ *   Gamma1 = w_par G1_par + w_perp G1_perp,
+ *   Gamma2 = sum_{c = par, perp} w_c [G2_c + (H2dist_c - G1_c S2_dist)/S1]
+ *            + [-(kd/2) qpar H_I + qpar qperp H_R]/S1,
+ *   Gamma  = Gamma1 + phi Gamma2,
+ *   Sw     = S1 + phi (S2_self + S2_dist),
+ *   H1_c   = S1 G1_c,  H2self_c = S1 G2_c + G1_c S2_self,
+ * H_I = 2 Im H_zx, H_R = 2 Re H_xz (the sign convention of
+ * ewdls_experiment_gamma_components, docs/derivations/experiment.md §7).
+ *
+ * Where each number comes from (measured on the shipped tables/ewdls.h5, numbers in
+ * docs/derivations/gamma.md §5):
+ *   - S1, S2_self: closed forms (src/cluster/ewdls_structure.h).
+ *   - G1: computed directly (ewdls_average_g1, 46 ms per kd, error ~1e-10): interpolating
+ *     /g1 (61 nodes) would give an error estimate ~1e-7, i.e. 10^3-10^4 times the
+ *     stored error, so the direct path is kept.  A table caches G1 of the last kd, so
+ *     a Q scan at one kd costs one G1 evaluation.
+ *   - G2: interpolated from /g2 (LOG axis in kd, error estimate <= 4e-6 against stored
+ *     errors 1e-4 .. 5e-4: well below), microseconds; the direct path (quadrature over
+ *     the /self Delta(z1) table, ewdls_g2_eval) takes 0.3 s per kd.
+ *   - H2dist_c, H_I, H_R, S2_dist: interpolated from /h2 (tensor-product not-a-knot
+ *     splines, src/interp; LOG axis in kd, EVEN axis in qperp; H_R is odd in qperp and
+ *     is mirrored with a sign change on a linear axis instead).  The plans hold the
+ *     tables divided by S1 at every kd node (docs/interpolation.md §4: the raw tables
+ *     carry exp(-kd/2), which is under-resolved in ln kd), which is also what enters
+ *     Gamma2.  Outside the stored grid: EWDLS_ERANGE, message naming the quantity, the
+ *     axis and its range.  Length-1 axes (a database for a single kd slice) work when
+ *     the query sits on the node.
+ * Errors: every err is an absolute error estimate, the linear sum of stored errors
+ * (the _err data sets), interpolation error estimates (src/interp) and rounding,
+ * propagated linearly through the formulas above.  The O(phi^2) truncation of the
+ * virial expansion is NOT included.
+ *
+ * Conventions as in ewdls_status.h: int status, results through pointers, one-line
+ * messages, never abort.  Thread safety: a table holds a quadrature workspace and
+ * the G1 cache, so use one table per thread (the /h2 plans themselves are
+ * read-only).
+ */
+#ifndef EWDLS_GAMMA_H
+#define EWDLS_GAMMA_H
+
+#include <stddef.h>
+
+#include "ewdls_db.h"
+#include "ewdls_status.h"
+
+/* What ewdls_gamma_table_alloc loads (bit flags). */
+#define EWDLS_GAMMA_SELF 1u /* /g2 (G2); G1 needs no table (see above) */
+#define EWDLS_GAMMA_DIST 2u /* the /h2 group: H_par, H_perp, H_I, H_R, S2_dist (+ _err) */
+#define EWDLS_GAMMA_ALL (EWDLS_GAMMA_SELF | EWDLS_GAMMA_DIST)
+
+typedef struct ewdls_gamma_table ewdls_gamma_table;
+
+/* Load what `what` asks for from db and build the interpolation plans.  NULL on
+ * failure, with the message set (EWDLS_EFORMAT: a data set is missing or has an
+ * inconsistent shape or axes; EWDLS_EINVAL: bad flags; EWDLS_ENOMEM).
+ * ewdls_gamma_table_load is the same with the status returned.  The database may be
+ * closed afterwards. */
+ewdls_gamma_table *ewdls_gamma_table_alloc(const ewdls_db *db, unsigned what);
+int ewdls_gamma_table_load(const ewdls_db *db, unsigned what, ewdls_gamma_table **t);
+void ewdls_gamma_table_free(ewdls_gamma_table *t); /* NULL allowed */
+
+/* The flags the table was loaded with. */
+unsigned ewdls_gamma_table_what(const ewdls_gamma_table *t);
+
+/* Self-diffusion and first-order parts at kd (needs EWDLS_GAMMA_SELF). */
+typedef struct {
+  ewdls_result s1, s2_self;              /* 1 */
+  ewdls_result g1_par, g1_perp;          /* D0: G1 = <f>_kappa */
+  ewdls_result g2_par, g2_perp;          /* D0 per phi */
+  ewdls_result h1_par, h1_perp;          /* mu0: H1 = S1 G1 */
+  ewdls_result h2self_par, h2self_perp;  /* mu0 per phi: S1 G2 + G1 S2_self */
+} ewdls_gamma_self;
+
+int ewdls_gamma_eval_self(const ewdls_gamma_table *t, double kd, ewdls_gamma_self *out);
+
+/* Distinct parts at (kd, qpar, qperp) (needs EWDLS_GAMMA_DIST); per unit phi. */
+typedef struct {
+  ewdls_result h_par, h_perp, h_i, h_r; /* mu0: H2_dist components (H_I = 2 Im H_zx, H_R = 2 Re H_xz) */
+  ewdls_result s2_dist;                 /* 1 */
+} ewdls_gamma_dist;
+
+int ewdls_gamma_eval_dist(const ewdls_gamma_table *t, double kd, double qpar, double qperp,
+                          ewdls_gamma_dist *out);
+
+/* Everything (needs EWDLS_GAMMA_ALL).  0 <= phi < 0.5 (EWDLS_EDOM otherwise; the
+ * virial approximation itself is known to fail above phi ~ 0.25, Liu et al. 2015, which
+ * the caller should tell the user). */
+typedef struct {
+  ewdls_result gamma1, gamma2, gamma; /* D0/d^2 (gamma2 per phi) */
+  ewdls_result s2, sw;                /* S2 = S2_self + S2_dist; Sw = S1 + phi S2 */
+  ewdls_gamma_self self;
+  ewdls_gamma_dist dist;
+} ewdls_gamma_parts;
+
+int ewdls_gamma_eval(const ewdls_gamma_table *t, double kd, double qpar, double qperp, double phi,
+                     ewdls_gamma_parts *out);
+
+/* Range [lo, hi] and node count of the stored /h2 axes (needs EWDLS_GAMMA_DIST):
+ * axis 0 = kd, 1 = qperp (lo = -hi when the axis starts at 0: symmetric), 2 = qpar.
+ * Range of the /g2 kd axis: axis = -1 (needs EWDLS_GAMMA_SELF). */
+int ewdls_gamma_axis(const ewdls_gamma_table *t, int axis, double *lo, double *hi, size_t *n);
+
+/* ---- isosbestic points (THEORY.md §5) ---------------------------------------- */
+
+typedef enum {
+  EWDLS_GAMMA_Q_S = 0, /* S_w/S_self: zero of S2_dist */
+  EWDLS_GAMMA_Q_H_PAR, /* H_par/H_par,self: zero of H2dist_par */
+  EWDLS_GAMMA_Q_H_PERP,
+  EWDLS_GAMMA_Q_H_I, /* no self part: the zero of H_I itself (see below) */
+  EWDLS_GAMMA_Q_H_R,
+  EWDLS_GAMMA_NQ
+} ewdls_gamma_quantity;
+
+/* Short name of a quantity ("S", "H_par", ...). */
+const char *ewdls_gamma_quantity_name(ewdls_gamma_quantity q);
+
+typedef enum { EWDLS_GAMMA_SCAN_QPAR = 0, EWDLS_GAMMA_SCAN_QPERP = 1 } ewdls_gamma_scan;
+
+typedef struct {
+  int found;        /* 1: a crossing was found, x valid */
+  ewdls_result x;   /* crossing (qpar or qperp); err = interpolant error / |slope| + root tolerance */
+  double peak;      /* the first structure peak it lies right of (scan coordinate), NaN if none */
+  const char *note; /* why none was found (static string), NULL if found */
+} ewdls_gamma_crossing;
+
+/* The isosbestic point of quantity q at kd along a scan of qpar (fixed = qperp) or
+ * qperp (fixed = qpar) over the stored grid: the first zero of the distinct part right
+ * of its first structure peak (the first local maximum with a positive value, scanning
+ * from the low end; for H_I, H_R, which have no self part, the first local maximum of
+ * their modulus), bracketed on the interpolant and refined by Brent's method
+ * (gsl_root_fsolver_brent).  Needs EWDLS_GAMMA_DIST.  No crossing in the grid is not
+ * an error: found = 0 with a note. */
+int ewdls_gamma_isosbestic(const ewdls_gamma_table *t, double kd, ewdls_gamma_scan scan, double fixed,
+                           ewdls_gamma_quantity q, ewdls_gamma_crossing *out);
+
+/* The distinct part of quantity q divided by S1 (what the plans interpolate), for
+ * plots and scans: value only, no error estimate.  Needs EWDLS_GAMMA_DIST. */
+int ewdls_gamma_dist_scaled(const ewdls_gamma_table *t, ewdls_gamma_quantity q, double kd, double qpar,
+                            double qperp, double *val);
+
+#endif
