@@ -1,0 +1,319 @@
+/* gamma.c: loading the tables and evaluating Gamma and its parts (ewdls_gamma.h).
+ * Formulas and their derivation: docs/derivations/gamma.md. */
+#include "ewdls_gamma.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ewdls_average.h"
+#include "ewdls_interp.h"
+#include "ewdls_structure.h"
+#include "gamma_internal.h"
+
+/* Rounding allowance of the few (< 20) floating-point operations combining the parts:
+ * relative ROUND of the sum of the moduli of the terms (each operation rounds by at
+ * most DBL_EPSILON/2, IEEE 754). */
+#define ROUND (16 * DBL_EPSILON)
+
+/* The /h2 data sets in plan order (enum dist_index), with their units (contract of the
+ * generator, docs/database.md). */
+static const char *const DIST_NAME[DIST_N] = {"H_par", "H_perp", "H_I", "H_R", "S2_dist"};
+static const char *const DIST_UNITS[DIST_N] = {"mu0", "mu0", "mu0", "mu0", "1"};
+static const char *const H2_AXES[3] = {"/h2/kd", "/h2/qperp", "/h2/qpar"};
+
+void ewdls_gamma_table_free(ewdls_gamma_table *t) {
+  if (!t) return;
+  for (int c = 0; c < 2; c++) ewdls_interp_plan_free(t->g2[c]);
+  for (int i = 0; i < DIST_N; i++) ewdls_interp_plan_free(t->dist[i]);
+  for (int k = 0; k < 3; k++) free(t->node[k]);
+  ewdls_average_workspace_free(t->avg);
+  free(t->cache);
+  free(t);
+}
+
+unsigned ewdls_gamma_table_what(const ewdls_gamma_table *t) { return t ? t->what : 0u; }
+
+static int check_units(const ewdls_db *db, const char *path, const char *want) {
+  char *u = NULL;
+  int s = ewdls_db_get_attr_string(db, path, "units", &u);
+  if (s) return ewdls_status_set(EWDLS_EFORMAT, "%s has no units attribute", path);
+  if (strcmp(u, want) != 0) s = ewdls_status_set(EWDLS_EFORMAT, "%s has units '%s', expected '%s'", path, u, want);
+  free(u);
+  return s;
+}
+
+static int load_self(const ewdls_db *db, ewdls_gamma_table *t) {
+  static const char *const path[2] = {"/g2/G2_par", "/g2/G2_perp"};
+  const ewdls_interp_scale log_kd = EWDLS_INTERP_LOG;
+  for (int c = 0; c < 2; c++) {
+    char epath[80];
+    snprintf(epath, sizeof epath, "%s_err", path[c]);
+    if (!ewdls_db_has(db, path[c]) || !ewdls_db_has(db, epath))
+      return ewdls_status_set(EWDLS_EFORMAT, "the database has no %s (build it with ewdls-gen build)",
+                              ewdls_db_has(db, path[c]) ? epath : path[c]);
+    int s = check_units(db, path[c], "D0");
+    if (!s) s = ewdls_interp_plan_from_db(db, path[c], &log_kd, &t->g2[c]);
+    if (s) return s;
+  }
+  if (!(t->avg = ewdls_average_workspace_alloc()) || !(t->cache = calloc(1, sizeof *t->cache)))
+    return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the G1 workspace");
+  return EWDLS_SUCCESS;
+}
+
+/* Read one /h2 data set and its error, check shape [kd][qperp][qpar] and axes. */
+static int read_dist(const ewdls_db *db, int i, const size_t want[3], double **data, double **err) {
+  char path[64], epath[80];
+  snprintf(path, sizeof path, "/h2/%s", DIST_NAME[i]);
+  snprintf(epath, sizeof epath, "%s_err", path);
+  if (!ewdls_db_has(db, path) || !ewdls_db_has(db, epath))
+    return ewdls_status_set(EWDLS_EFORMAT, "the database has no %s (build it with ewdls-gen build)",
+                            ewdls_db_has(db, path) ? epath : path);
+  int s = check_units(db, path, DIST_UNITS[i]);
+  if (s) return s;
+  char **axes = NULL;
+  size_t naxes = 0, dims[EWDLS_DB_MAX_RANK], edims[EWDLS_DB_MAX_RANK];
+  int rank = 0, erank = 0;
+  if ((s = ewdls_db_axes(db, path, &axes, &naxes))) return s;
+  int ok = naxes == 3;
+  for (size_t k = 0; ok && k < 3; k++) ok = strcmp(axes[k], H2_AXES[k]) == 0;
+  ewdls_db_strings_free(axes, naxes);
+  if (!ok) return ewdls_status_set(EWDLS_EFORMAT, "%s: axes must be /h2/kd, /h2/qperp, /h2/qpar", path);
+  if ((s = ewdls_db_read(db, path, data, dims, &rank))) return s;
+  if ((s = ewdls_db_read_err(db, path, err, edims, &erank))) return s;
+  ok = rank == 3 && erank == 3;
+  for (int k = 0; ok && k < 3; k++) ok = dims[k] == want[k] && edims[k] == want[k];
+  if (!ok) return ewdls_status_set(EWDLS_EFORMAT, "%s: shape does not match its axes [kd][qperp][qpar]", path);
+  return EWDLS_SUCCESS;
+}
+
+/* The plan of one /h2 quantity, divided by S1 = exp(-kd/2) at every kd node
+ * (docs/interpolation.md §4).  Even quantities use the EVEN axis in qperp; H_R, odd in
+ * qperp (docs/derivations/distinct-part.md), is mirrored here with a sign change onto a
+ * linear axis [-max, max], so qperp = 0 is an interior node for it as well; its value at
+ * qperp = 0 is 0 by oddness (a stored nonzero value there is moved into the error). */
+static int plan_dist(ewdls_gamma_table *t, int i, const double *data, const double *err) {
+  const size_t nk = t->n[0], np = t->n[1], nq = t->n[2];
+  const int odd = i == DIST_HR && t->qperp_sym;
+  const size_t npm = odd ? 2 * np - 1 : np, off = odd ? np - 1 : 0;
+  double *v = malloc(nk * npm * nq * sizeof *v), *e = malloc(nk * npm * nq * sizeof *e);
+  double *px = odd ? malloc(npm * sizeof *px) : NULL;
+  int s = EWDLS_SUCCESS;
+  if (!v || !e || (odd && !px)) {
+    s = ewdls_status_set(EWDLS_ENOMEM, "out of memory for the /h2 tables");
+    goto done;
+  }
+  for (size_t a = 0; a < nk; a++) {
+    const double inv_s1 = exp(0.5 * t->node[0][a]); /* 1/S1, THEORY.md §3 */
+    for (size_t b = 0; b < np; b++)
+      for (size_t c = 0; c < nq; c++) {
+        const size_t src = (a * np + b) * nq + c;
+        double val = data[src] * inv_s1, er = err[src] * inv_s1;
+        if (odd && b == 0) er += fabs(val), val = 0.0;
+        v[(a * npm + off + b) * nq + c] = val, e[(a * npm + off + b) * nq + c] = er;
+        if (odd) v[(a * npm + off - b) * nq + c] = -val, e[(a * npm + off - b) * nq + c] = er;
+      }
+  }
+  ewdls_interp_axis ax[3] = {{"kd", nk, t->node[0], EWDLS_INTERP_LOG},
+                             {"qperp", np, t->node[1], t->qperp_sym ? EWDLS_INTERP_EVEN : EWDLS_INTERP_LINEAR},
+                             {"qpar", nq, t->node[2], EWDLS_INTERP_LINEAR}};
+  if (odd) {
+    for (size_t b = 0; b < np; b++) px[off + b] = t->node[1][b], px[off - b] = -t->node[1][b];
+    ax[1] = (ewdls_interp_axis){"qperp", npm, px, EWDLS_INTERP_LINEAR};
+  }
+  s = ewdls_interp_plan_alloc(DIST_NAME[i], 3, ax, v, e, &t->dist[i]);
+done:
+  free(v);
+  free(e);
+  free(px);
+  return s;
+}
+
+static int load_dist(const ewdls_db *db, ewdls_gamma_table *t) {
+  int s = EWDLS_SUCCESS;
+  for (int k = 0; k < 3 && !s; k++) {
+    size_t dims[EWDLS_DB_MAX_RANK];
+    int rank = 0;
+    if (!ewdls_db_has(db, H2_AXES[k]))
+      return ewdls_status_set(EWDLS_EFORMAT, "the database has no %s (build it with ewdls-gen build)", H2_AXES[k]);
+    if ((s = ewdls_db_read(db, H2_AXES[k], &t->node[k], dims, &rank))) return s;
+    if (rank != 1) return ewdls_status_set(EWDLS_EFORMAT, "%s is not a 1-D axis", H2_AXES[k]);
+    t->n[k] = dims[0];
+  }
+  /* Q_perp symmetry (THEORY.md §3: S and H even in Q_perp, H_R odd) is used when the
+   * stored axis starts at Q_perp = 0 and increases, as the generator writes it. */
+  t->qperp_sym = t->node[1][0] == 0.0 && (t->n[1] == 1 || t->node[1][1] > 0.0);
+  for (int i = 0; i < DIST_N && !s; i++) {
+    double *data = NULL, *err = NULL;
+    s = read_dist(db, i, t->n, &data, &err);
+    if (!s) s = plan_dist(t, i, data, err);
+    free(data);
+    free(err);
+  }
+  return s;
+}
+
+int ewdls_gamma_table_load(const ewdls_db *db, unsigned what, ewdls_gamma_table **out) {
+  *out = NULL;
+  if (!db) return ewdls_status_set(EWDLS_EINVAL, "gamma table: no database");
+  if (!what || (what & ~EWDLS_GAMMA_ALL))
+    return ewdls_status_set(EWDLS_EINVAL, "gamma table: bad flags 0x%x", what);
+  ewdls_gamma_table *t = calloc(1, sizeof *t);
+  if (!t) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the gamma table");
+  t->what = what;
+  int s = EWDLS_SUCCESS;
+  if (what & EWDLS_GAMMA_SELF) s = load_self(db, t);
+  if (!s && (what & EWDLS_GAMMA_DIST)) s = load_dist(db, t);
+  if (s) {
+    ewdls_gamma_table_free(t);
+    return s;
+  }
+  *out = t;
+  return EWDLS_SUCCESS;
+}
+
+ewdls_gamma_table *ewdls_gamma_table_alloc(const ewdls_db *db, unsigned what) {
+  ewdls_gamma_table *t = NULL;
+  ewdls_gamma_table_load(db, what, &t);
+  return t;
+}
+
+static int need(const ewdls_gamma_table *t, unsigned what) {
+  if (!t) return ewdls_status_set(EWDLS_EINVAL, "gamma table: NULL");
+  if ((t->what & what) != what)
+    return ewdls_status_set(EWDLS_EINVAL, "gamma table: loaded without the %s tables",
+                            (what & ~t->what & EWDLS_GAMMA_DIST) ? "distinct-part (/h2)" : "self-part (/g2)");
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_gamma_axis(const ewdls_gamma_table *t, int axis, double *lo, double *hi, size_t *n) {
+  if (axis == -1) {
+    int s = need(t, EWDLS_GAMMA_SELF);
+    return s ? s : ewdls_interp_axis_info(t->g2[0], 0, n, lo, hi);
+  }
+  if (axis < 0 || axis > 2) return ewdls_status_set(EWDLS_EINVAL, "gamma table: axis %d is not -1, 0, 1 or 2", axis);
+  int s = need(t, EWDLS_GAMMA_DIST);
+  /* The H_par plan carries the stored axes (H_R's qperp axis is the mirrored one). */
+  return s ? s : ewdls_interp_axis_info(t->dist[DIST_HPAR], axis, n, lo, hi);
+}
+
+/* Product a b of two results: |a| eb + |b| ea + rounding. */
+static ewdls_result mul(ewdls_result a, ewdls_result b) {
+  const double v = a.val * b.val;
+  return (ewdls_result){v, fabs(a.val) * b.err + fabs(b.val) * a.err + ROUND * fabs(v)};
+}
+
+static ewdls_result add(ewdls_result a, ewdls_result b) {
+  const double v = a.val + b.val;
+  return (ewdls_result){v, a.err + b.err + ROUND * (fabs(a.val) + fabs(b.val))};
+}
+
+static int g1_cached(const ewdls_gamma_table *t, double kd, ewdls_result *par, ewdls_result *perp) {
+  g1_cache *c = t->cache;
+  if (!(c->valid && c->kd == kd)) {
+    c->valid = 0;
+    int s = ewdls_average_g1(kd, t->avg, &c->perp, &c->par);
+    if (s) return s;
+    c->kd = kd, c->valid = 1;
+  }
+  *par = c->par, *perp = c->perp;
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_gamma_eval_self(const ewdls_gamma_table *t, double kd, ewdls_gamma_self *o) {
+  int s = need(t, EWDLS_GAMMA_SELF);
+  if (s) return s;
+  if (isnan(kd)) return ewdls_status_set(EWDLS_EINVAL, "kd is NaN");
+  memset(o, 0, sizeof *o);
+  if ((s = ewdls_interp_eval_result(t->g2[0], &kd, &o->g2_par))) return s;
+  if ((s = ewdls_interp_eval_result(t->g2[1], &kd, &o->g2_perp))) return s;
+  if ((s = g1_cached(t, kd, &o->g1_par, &o->g1_perp))) return s;
+  if ((s = ewdls_structure_s1(kd, &o->s1))) return s;
+  if ((s = ewdls_structure_s2_self(kd, &o->s2_self))) return s;
+  /* H1 = S1 G1 and H2_self = S1 G2 + G1 S2_self (THEORY.md §4 solved for H;
+   * docs/derivations/gamma.md §2). */
+  o->h1_par = mul(o->s1, o->g1_par);
+  o->h1_perp = mul(o->s1, o->g1_perp);
+  o->h2self_par = add(mul(o->s1, o->g2_par), mul(o->g1_par, o->s2_self));
+  o->h2self_perp = add(mul(o->s1, o->g2_perp), mul(o->g1_perp, o->s2_self));
+  return EWDLS_SUCCESS;
+}
+
+int gamma_dist_scaled_all(const ewdls_gamma_table *t, double kd, double qpar, double qperp, ewdls_result out[DIST_N]) {
+  int s = need(t, EWDLS_GAMMA_DIST);
+  if (s) return s;
+  const double x[3] = {kd, qperp, qpar};
+  for (int i = 0; i < DIST_N; i++)
+    if ((s = ewdls_interp_eval_result(t->dist[i], x, &out[i]))) return s;
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_gamma_eval_dist(const ewdls_gamma_table *t, double kd, double qpar, double qperp, ewdls_gamma_dist *o) {
+  ewdls_result r[DIST_N], s1;
+  int s = gamma_dist_scaled_all(t, kd, qpar, qperp, r);
+  if (!s) s = ewdls_structure_s1(kd, &s1);
+  if (s) return s;
+  o->h_par = mul(r[DIST_HPAR], s1);
+  o->h_perp = mul(r[DIST_HPERP], s1);
+  o->h_i = mul(r[DIST_HI], s1);
+  o->h_r = mul(r[DIST_HR], s1);
+  o->s2_dist = mul(r[DIST_S2], s1);
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_gamma_eval(const ewdls_gamma_table *t, double kd, double qpar, double qperp, double phi,
+                     ewdls_gamma_parts *o) {
+  int s = need(t, EWDLS_GAMMA_ALL);
+  if (s) return s;
+  if (isnan(qpar) || isnan(qperp) || isnan(phi)) return ewdls_status_set(EWDLS_EINVAL, "gamma: NaN argument");
+  /* 0.5: beyond it the first-order virial form is meaningless (random close packing
+   * ~0.64, and Liu et al. 2015 show failure already above ~0.25). */
+  if (!(phi >= 0 && phi < 0.5)) return ewdls_status_set(EWDLS_EDOM, "phi = %g outside [0, 0.5)", phi);
+  memset(o, 0, sizeof *o);
+  ewdls_result d[DIST_N];
+  if ((s = ewdls_gamma_eval_self(t, kd, &o->self))) return s;
+  if ((s = gamma_dist_scaled_all(t, kd, qpar, qperp, d))) return s;
+  const ewdls_result s1 = o->self.s1;
+  o->dist.h_par = mul(d[DIST_HPAR], s1);
+  o->dist.h_perp = mul(d[DIST_HPERP], s1);
+  o->dist.h_i = mul(d[DIST_HI], s1);
+  o->dist.h_r = mul(d[DIST_HR], s1);
+  o->dist.s2_dist = mul(d[DIST_S2], s1);
+  o->s2 = add(o->self.s2_self, o->dist.s2_dist);
+  o->sw = add(s1, (ewdls_result){phi * o->s2.val, phi * o->s2.err});
+
+  /* docs/derivations/gamma.md eq. (5), (7); all quantities per D0/d^2. */
+  const double w[2] = {qpar * qpar, 0.25 * kd * kd + qperp * qperp}; /* par, perp */
+  const ewdls_result g1[2] = {o->self.g1_par, o->self.g1_perp}, g2[2] = {o->self.g2_par, o->self.g2_perp};
+  const ewdls_result hd[2] = {d[DIST_HPAR], d[DIST_HPERP]}, sd = d[DIST_S2];
+  double v1 = 0, e1 = 0, v2 = 0, e2 = 0, mag1 = 0, mag2 = 0;
+  for (int c = 0; c < 2; c++) {
+    v1 += w[c] * g1[c].val;
+    e1 += w[c] * g1[c].err;
+    mag1 += w[c] * fabs(g1[c].val);
+    /* G2_c + (H2dist_c - G1_c S2_dist)/S1, with hd, sd already divided by S1 */
+    const double bracket = g2[c].val + hd[c].val - g1[c].val * sd.val;
+    v2 += w[c] * bracket;
+    e2 += w[c] * (g2[c].err + hd[c].err + g1[c].err * fabs(sd.val) + fabs(g1[c].val) * sd.err);
+    mag2 += w[c] * (fabs(g2[c].val) + fabs(hd[c].val) + fabs(g1[c].val * sd.val));
+  }
+  /* Off-diagonal terms, sign of docs/derivations/experiment.md eq. (11) (H_I = 2 Im H_zx). */
+  const double ci = -0.5 * kd * qpar, cr = qpar * qperp;
+  v2 += ci * d[DIST_HI].val + cr * d[DIST_HR].val;
+  e2 += fabs(ci) * d[DIST_HI].err + fabs(cr) * d[DIST_HR].err;
+  mag2 += fabs(ci * d[DIST_HI].val) + fabs(cr * d[DIST_HR].val);
+  o->gamma1 = (ewdls_result){v1, e1 + ROUND * mag1};
+  o->gamma2 = (ewdls_result){v2, e2 + ROUND * mag2};
+  o->gamma = add(o->gamma1, (ewdls_result){phi * v2, phi * o->gamma2.err});
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_gamma_dist_scaled(const ewdls_gamma_table *t, ewdls_gamma_quantity q, double kd, double qpar,
+                            double qperp, double *val) {
+  int s = need(t, EWDLS_GAMMA_DIST);
+  if (s) return s;
+  if ((unsigned)q >= EWDLS_GAMMA_NQ) return ewdls_status_set(EWDLS_EINVAL, "gamma: unknown quantity %d", (int)q);
+  const double x[3] = {kd, qperp, qpar};
+  return ewdls_interp_value_only(t->dist[gamma_plan_of(q)], x, val);
+}

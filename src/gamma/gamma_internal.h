@@ -1,0 +1,41 @@
+/* gamma_internal.h: the table structure shared by gamma.c and isosbestic.c (not public). */
+#ifndef EWDLS_GAMMA_INTERNAL_H
+#define EWDLS_GAMMA_INTERNAL_H
+
+#include "ewdls_gamma.h"
+#include "ewdls_interp.h"
+
+struct ewdls_average_workspace;
+
+/* The /h2 plans, in this order. */
+enum dist_index { DIST_HPAR = 0, DIST_HPERP, DIST_HI, DIST_HR, DIST_S2, DIST_N };
+
+/* G1 of the last kd asked for (one direct quadrature per kd, ewdls_gamma.h). */
+typedef struct {
+  int valid;
+  double kd;
+  ewdls_result par, perp;
+} g1_cache;
+
+struct ewdls_gamma_table {
+  unsigned what;
+  ewdls_interp_plan *g2[2];        /* G2_par, G2_perp over kd (LOG) */
+  ewdls_interp_plan *dist[DIST_N]; /* /h2 quantities divided by S1, axes (kd, qperp, qpar) */
+  double *node[3];                 /* stored /h2 axes kd, qperp, qpar */
+  size_t n[3];
+  int qperp_sym;                   /* the qperp axis starts at 0: symmetry used */
+  struct ewdls_average_workspace *avg;
+  g1_cache *cache;                 /* mutable through a const table: one table per thread */
+};
+
+/* All /h2 quantities divided by S1 at one point, with errors. */
+int gamma_dist_scaled_all(const ewdls_gamma_table *t, double kd, double qpar, double qperp,
+                          ewdls_result out[DIST_N]);
+
+/* The plan holding quantity q. */
+static inline int gamma_plan_of(ewdls_gamma_quantity q) {
+  static const int map[EWDLS_GAMMA_NQ] = {DIST_S2, DIST_HPAR, DIST_HPERP, DIST_HI, DIST_HR};
+  return map[q];
+}
+
+#endif
