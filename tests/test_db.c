@@ -12,6 +12,7 @@
 #include "ewdls_db.h"
 #include "ewdls_status.h"
 #include "ewdls_test.h"
+#include "ewdls_test_files.h"
 
 #include <dirent.h>
 #include <hdf5.h>
@@ -30,30 +31,6 @@ static void path_in(char *buf, size_t n, const char *name) {
 static int file_exists(const char *p) {
   struct stat st;
   return stat(p, &st) == 0;
-}
-
-static int read_bytes(const char *p, unsigned char **buf, size_t *n) {
-  FILE *f = fopen(p, "rb");
-  if (!f) return -1;
-  fseek(f, 0, SEEK_END);
-  long len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  *buf = malloc(len > 0 ? (size_t)len : 1);
-  size_t got = *buf ? fread(*buf, 1, (size_t)len, f) : 0;
-  fclose(f);
-  if (!*buf || got != (size_t)len) {
-    free(*buf);
-    return -1;
-  }
-  *n = got;
-  return 0;
-}
-
-static int write_bytes(const char *p, const unsigned char *buf, size_t n) {
-  FILE *f = fopen(p, "wb");
-  if (!f) return -1;
-  size_t put = fwrite(buf, 1, n, f);
-  return (fclose(f) == 0 && put == n) ? 0 : -1;
 }
 
 /* Number of directory entries containing ".tmp." (leftover temporary files). */
@@ -425,22 +402,6 @@ static void test_replace(void) {
   unlink(p);
 }
 
-/* Overwrite the root attribute schema_version of an existing file with raw HDF5. */
-static int set_schema_version(const char *p, int version, int remove) {
-  hid_t f = H5Fopen(p, H5F_ACC_RDWR, H5P_DEFAULT);
-  if (f < 0) return -1;
-  int rc = H5Adelete(f, "schema_version") < 0 ? -1 : 0;
-  if (!rc && !remove) {
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(f, "schema_version", H5T_STD_I32LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    rc = (a < 0 || H5Awrite(a, H5T_NATIVE_INT, &version) < 0) ? -1 : 0;
-    if (a >= 0) H5Aclose(a);
-    H5Sclose(sp);
-  }
-  H5Fclose(f);
-  return rc;
-}
-
 static void test_bad_files(void) {
   char p[128], q[128];
   ewdls_db *db = NULL;
@@ -493,21 +454,6 @@ static void test_bad_files(void) {
   unlink(p);
 }
 
-/* File address and size of the first chunk of a dataset, by HDF5 itself. */
-static int chunk_location(const char *p, const char *ds_path, haddr_t *addr, hsize_t *size) {
-  hid_t f = H5Fopen(p, H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return -1;
-  hid_t d = H5Dopen2(f, ds_path, H5P_DEFAULT);
-  hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
-  hsize_t offset[EWDLS_DB_MAX_RANK];
-  unsigned mask = 0;
-  int rc = (sp >= 0 && H5Dget_chunk_info(d, sp, 0, offset, &mask, addr, size) >= 0) ? 0 : -1;
-  if (sp >= 0) H5Sclose(sp);
-  if (d >= 0) H5Dclose(d);
-  H5Fclose(f);
-  return rc;
-}
-
 static void test_chunk_corruption(void) {
   char p[128], q[128];
   path_in(p, sizeof p, "valid.h5");
@@ -515,7 +461,7 @@ static void test_chunk_corruption(void) {
   EWDLS_CHECK(write_sample(p, 1.0, 0, params_small) == 0, "write");
   haddr_t addr = 0;
   hsize_t size = 0;
-  int rc = chunk_location(p, "/g1/G1_perp", &addr, &size);
+  int rc = chunks_of(p, "/g1/G1_perp", &addr, &size, 1) == 1 ? 0 : -1;
   unsigned char *buf = NULL;
   size_t n = 0;
   EWDLS_CHECK(rc == 0 && read_bytes(p, &buf, &n) == 0 && size > 16 && addr + size <= n,
@@ -612,37 +558,11 @@ static int read_everything(const char *p, int *same) {
   return s;
 }
 
-/* One fuzz case in a forked child, so that a crash is reported as a failure instead of
- * ending the test, and so that HDF5's own leaks on corrupted object headers (HDF5 1.10
- * loses the continuation-message list, HDFGroup/hdf5#6386; the library then prints
- * "infinite loop closing library" at exit) stay in the child, which leaves with _exit.
- * Returns the status (0..63) * 2 + same, or -signal if the child crashed. */
-static int fuzz_case(const char *q) {
-  int fds[2];
-  fflush(NULL);
-  pid_t pid = pipe(fds) == 0 ? fork() : -1;
-  if (pid < 0) { /* no pipe or fork: run in this process */
-    int same = 0;
-    int s = read_everything(q, &same);
-    return (s & 63) * 2 + same;
-  }
-  if (pid == 0) {
-    close(fds[0]);
-    int same = 0;
-    int code = (read_everything(q, &same) & 63) * 2 + same;
-    ssize_t put = write(fds[1], &code, sizeof code);
-    _exit(put == (ssize_t)sizeof code ? 0 : 1);
-  }
-  close(fds[1]);
-  int code = -1000;
-  ssize_t got = read(fds[0], &code, sizeof code);
-  close(fds[0]);
-  int wst = 0;
-  if (waitpid(pid, &wst, 0) != pid) return -1000;
-  if (WIFSIGNALED(wst)) return -WTERMSIG(wst);
-  /* the result travels through the pipe: under valgrind the child's exit code may be
-   * replaced by valgrind's error code */
-  return got == (ssize_t)sizeof code ? code : -1000;
+/* One fuzz case (run_in_child): the status (0..63) * 2 + same. */
+static int fuzz_read(void *path) {
+  int same = 0;
+  int s = read_everything(path, &same);
+  return (s & 63) * 2 + same;
 }
 
 /* Seeded single-byte corruptions at random offsets: every open+read returns a status
@@ -677,7 +597,7 @@ static void test_fuzz(void) {
     buf[off] ^= flip;
     write_bytes(q, buf, n);
     buf[off] ^= flip;
-    int code = fuzz_case(q);
+    int code = run_in_child(fuzz_read, q);
     if (code < 0) {
       crashed++;
       EWDLS_CHECK(0, "fuzz %d: byte %zu ^ 0x%02x: reader crashed (signal %d)", k, off, flip, -code);
