@@ -10,6 +10,7 @@ int main(int argc, char **argv) {
       {"table1", "Table 1 of Liu et al. (2015): printed vs computed G1, G2", query_cmd_table1},
       {"s2", "structure factor terms S1, S2_self, S2_dist along a Q_par scan", query_cmd_s2},
       {"dsb", "bulk short-time self-diffusion D_b^s/D0 (Abade 2011, Riest 2015 fits)", query_cmd_dsb},
+      {"scene", "an experiment in laboratory units: kd, Q, D0, Gamma in 1/s, back-reflection", query_cmd_scene},
       {"info", "database provenance and the list of stored quantities", query_cmd_info},
   };
   return ewdls_cli_dispatch(argc, argv, "ewdls-query",

@@ -31,5 +31,6 @@ int query_cmd_table1(int argc, char **argv);
 int query_cmd_s2(int argc, char **argv);
 int query_cmd_info(int argc, char **argv);
 int query_cmd_dsb(int argc, char **argv);
+int query_cmd_scene(int argc, char **argv);
 
 #endif

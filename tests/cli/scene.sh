@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# ewdls-query scene on a synthetic database (written by `test_scene --make-db`, Gamma
+# known in closed form: tests/test_scene.c).  Every printed number is recomputed here in
+# awk from the formulas of THEORY.md §6 typed out again: kappa, Q, D0, the synthetic
+# Gamma2, Gamma1 with G1 from `ewdls-query g`, the evanescent form factor P (complex
+# arithmetic by hand) and the back-reflection mixture; plus the identities R = 0 and
+# theta = 90 deg; grid and total-internal-reflection limits; bad input.
+# Usage: scene.sh BIN_DIR SOURCE_DIR
+set -u
+q=$1/ewdls-query
+source "$(dirname "$0")/common.bash"
+check() { if eval "$1"; then ok; else ko "$1"; fi; }
+maker=$1/../tests/test_scene
+db=$tmp/syn.h5
+if ! "$maker" --make-db "$db"; then
+  ko "test_scene --make-db"
+  finish
+  exit
+fi
+LAB="--lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15 --viscosity 1.0016"
+scene() { "$q" scene --db "$db" $LAB "$@"; }
+
+# ---- kd by the formula, G1 there from `ewdls-query g` ----
+kd=$(awk 'BEGIN { pi = atan2(0, -1); l = 632.8e-9; s = 1.736 * sin(62 * pi / 180);
+  printf "%.15g", 2 * (2 * pi / l) * sqrt(s * s - 1.33 * 1.33) * 2 * 100e-9 }')
+g1=$("$q" g --kd "$kd" --format csv | tail -1)   # kd,G1_perp,G1_par,G2_perp,G2_par
+
+# The reference, column by column (looked up by header name).  Tolerances: relative
+# 1e-10 for what the program prints with 12 digits and computes in closed form (kappa,
+# Q, D0, P); for the Gammas the program's own error estimate (--errors: the synthetic
+# tables' 1e-6 errors propagated) plus 1e-10 relative.
+ref='
+  function abs(x) { return x < 0 ? -x : x }
+  function near(got, want, tol, what) { if (abs(got - want) > tol + 1e-10 * abs(want)) { printf "%s: got %.12g want %.12g\n", what, got, want; nbad++ } }
+  # complex helpers on globals (re, im)
+  function csqrt(x, y,   r) { r = sqrt(x * x + y * y); re = sqrt((r + x) / 2); im = (y < 0 ? -1 : 1) * sqrt((r - x) / 2) }
+  function cosh(x) { return (exp(x) + exp(-x)) / 2 }
+  function sinh(x) { return (exp(x) - exp(-x)) / 2 }
+  # P = |B|^2, B = 3 [x cosh x - sinh x]/x^3, x^2 = (ca)^2 = (1/4)[kd^2/4 - Q^2 - i qperp kd]
+  function formfactor(kd, qp, qz,   u, v, chr, chi, shr, shi, nr, ni, x3r, x3i, den) {
+    csqrt((kd * kd / 4 - qp * qp - qz * qz) / 4, -qz * kd / 4); u = re; v = im
+    chr = cosh(u) * cos(v); chi = sinh(u) * sin(v); shr = sinh(u) * cos(v); shi = cosh(u) * sin(v)
+    nr = u * chr - v * chi - shr; ni = u * chi + v * chr - shi
+    x3r = u * u * u - 3 * u * v * v; x3i = 3 * u * u * v - v * v * v
+    den = x3r * x3r + x3i * x3i
+    return 9 * (nr * nr + ni * ni) / den
+  }
+  function gamma2(kd, qp, qz,   s2) {
+    s2 = -0.5 + 0.05 * qp + 0.1 * log(kd)
+    return qp * qp * (-1.5 + (-0.3 + 0.04 * qp) - g1par * s2) + (kd * kd / 4 + qz * qz) * (-1.2 + (-0.2 + 0.01 * qz * qz) - g1perp * s2) - kd / 2 * qp * (0.02 * qp) + qp * qz * (0.03 * qz * qp)
+  }
+  BEGIN { FS = ","; pi = atan2(0, -1); split(G1, g, ","); g1perp = g[2]; g1par = g[3]
+    l = 632.8e-9; n2 = 1.33; a = 100e-9; d = 2 * a; k = 2 * pi * n2 / l
+    D0 = 1.380649e-23 * 293.15 / (6 * pi * 1.0016e-3 * a) }
+  NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+  {
+    th = $c["theta"] * pi / 180; ar = $c["alpha_r"] * pi / 180
+    qp = k * d * sqrt(1 + cos(ar)^2 - 2 * cos(th) * cos(ar)); qz = k * d * sin(ar)
+    near($c["kd"], KD, 0, "kd"); near($c["qpar"], qp, 0, "qpar"); near($c["qperp"], qz, 0, "qperp"); near($c["D0"], D0, 0, "D0")
+    G1 = qp * qp * g1par + (KD * KD / 4 + qz * qz) * g1perp; G2 = gamma2(KD, qp, qz); G = G1 + PHI * G2
+    near($c["Gamma1"], G1, $c["Gamma1_err"], "Gamma1"); near($c["Gamma2"], G2, $c["Gamma2_err"], "Gamma2")
+    near($c["Gamma"], G, $c["Gamma_err"], "Gamma"); near($c["Gamma_s"], G * D0 / (d * d), $c["Gamma_s_err"], "Gamma_s")
+    near($c["Gamma1_s"], G1 * D0 / (d * d), $c["Gamma1_err"] * D0 / (d * d), "Gamma1_s")
+    if ("Gamma_bc" in c) {
+      qpr = k * d * sqrt(1 + cos(ar)^2 + 2 * cos(th) * cos(ar))   # cos(180 - theta) = -cos(theta)
+      near($c["qpar_R"], qpr, 0, "qpar_R")
+      pp = formfactor(KD, qp, qz); pr = formfactor(KD, qpr, qz)
+      near($c["P_P"], pp, 0, "P_P"); near($c["P_R"], pr, 0, "P_R")
+      GR = qpr * qpr * g1par + (KD * KD / 4 + qz * qz) * g1perp + PHI * gamma2(KD, qpr, qz)
+      near($c["Gamma_R"], GR, $c["Gamma_bc_err"] * 10, "Gamma_R")
+      bc = (pp * G + R * pr * GR) / (pp + R * pr)
+      near($c["Gamma_bc"], bc, $c["Gamma_bc_err"], "Gamma_bc"); near($c["Gamma_bc_s"], bc * D0 / (d * d), $c["Gamma_bc_s_err"], "Gamma_bc_s")
+    }
+    rows++
+  }
+  END { if (rows != ROWS) { print "rows", rows, "want", ROWS; nbad++ }; exit nbad > 0 }'
+run_ref() { # ROWS PHI R scene-args...
+  local rows=$1 phi=$2 r=$3
+  shift 3
+  scene --phi "$phi" --errors --format csv "$@" >"$tmp/out.csv" 2>"$tmp/err"
+  local rc=$?
+  if [ $rc -eq 0 ] && awk -v KD="$kd" -v G1="$g1" -v PHI="$phi" -v R="$r" -v ROWS="$rows" "$ref" "$tmp/out.csv"; then ok; else
+    ko "scene --phi $phi $* (exit $rc: $(cat "$tmp/err"))"; fi
+}
+run_ref 8 0.1 0 --theta 20:160:20 --alpha-r 10
+run_ref 5 0.2 0 --theta 60 --alpha-r 0:20:5
+run_ref 6 0.1 0.072 --theta 30,90,150 --alpha-r 0,12 --reflectance 0.072
+run_ref 2 0 0.5 --theta 45,120 --alpha-r 25 --reflectance 0.5
+
+# ---- identities: R = 0 gives the plain Gamma; theta = 90 deg gives Q_R = Q_P, so the
+#      correction is the identity for any R (printed values equal as text) ----
+cols() { awk -F, -v want="$1" 'NR == 1 { n = split(want, w, " "); for (i = 1; i <= NF; i++) c[$i] = i; next }
+  { line = ""; for (j = 1; j <= n; j++) line = line (j > 1 ? " " : "") $c[w[j]]; print line }'; }
+check "scene --phi 0.1 --theta 30:150:30 --alpha-r 10 --reflectance 0 --format csv | cols 'Gamma Gamma_s' >\"$tmp/a\" &&
+       scene --phi 0.1 --theta 30:150:30 --alpha-r 10 --reflectance 0 --format csv | cols 'Gamma_bc Gamma_bc_s' >\"$tmp/b\" && cmp -s \"$tmp/a\" \"$tmp/b\""
+check "[ \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --reflectance 0.3 --format csv | cols 'qpar P_P Gamma Gamma_s')\" = \
+        \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --reflectance 0.3 --format csv | cols 'qpar_R P_R Gamma_bc Gamma_bc_s')\" ]"
+# without --reflectance: no back-reflection columns
+check "[ \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --format csv | head -1)\" = 'theta,alpha_r,kd,qpar,qperp,D0,Gamma1,Gamma2,Gamma,Gamma1_s,Gamma2_s,Gamma_s' ]"
+check "scene --phi 0.1 --theta 90 --alpha-r 10 --reflectance 0.072 --format json | grep -q '\"Gamma_bc_s\"'"
+# phi above 0.25: one warning line, the table still printed
+out=$(scene --phi 0.3 --theta 90 --alpha-r 10 --format csv 2>"$tmp/warn"); rc=$?
+check "[ $rc -eq 0 ] && [ \$(echo \"\$out\" | wc -l) -eq 2 ] && [ \$(wc -l <\"$tmp/warn\") -eq 1 ] && grep -q 'warning: --phi' \"$tmp/warn\""
+
+# ---- limits and bad input: exit 2, one stderr line with the words, nothing on stdout ----
+bad() { # WORDS args...
+  local words=$1 out rc
+  shift
+  out=$("$q" scene "$@" 2>"$tmp/err"); rc=$?
+  if [ $rc -eq 2 ] && [ -z "$out" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "$words" "$tmp/err"; then ok; else
+    ko "scene $* -> exit $rc, stdout '${out:0:60}', stderr '$(cat "$tmp/err")' (want '$words')"; fi
+}
+G="--lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --temperature 293.15 --viscosity 1.0016 --phi 0.1 --db $db"
+# critical angle asin(1.33/1.736) = 50.0075 deg
+bad '--alpha-i: incidence angle 45 deg is not beyond the critical angle asin(n2/n1) = 50.0075' $G --alpha-i 45 --radius 100 --theta 90 --alpha-r 10
+bad '--n-glass: 1.3 must exceed --n-solvent' --lambda 632.8 --n-glass 1.3 --n-solvent 1.33 --temperature 293.15 --viscosity 1 --phi 0.1 --alpha-i 70 --radius 100 --theta 90 --alpha-r 10 --db "$db"
+bad '--alpha-i: kd = .* outside the database.s grid /g2/kd \[0.5, 8\]' $G --alpha-i 50.2 --radius 100 --theta 90 --alpha-r 10
+bad '--alpha-i: kd = .* outside' $G --alpha-i 62 --radius 400 --theta 90 --alpha-r 10
+bad '--theta: qpar = .* /h2/qpar \[0.2, 6\]' $G --alpha-i 62 --radius 100 --theta 3 --alpha-r 10
+bad '--alpha-r: qperp = .* /h2/qperp' --lambda 400 --n-glass 1.736 --n-solvent 1.33 --temperature 293.15 --viscosity 1 --phi 0.1 --alpha-i 62 --radius 100 --theta 90 --alpha-r 90 --db "$db"
+bad '--db: .*has no /h2' $LAB --phi 0.1 --theta 90 --alpha-r 10 --db "$2/tables/ewdls.h5"
+bad '--db' $LAB --phi 0.1 --theta 90 --alpha-r 10 --db /nonexistent.h5
+A="--theta 90 --alpha-r 10 --db $db"
+bad '--lambda: given more than once' $G --lambda -1 --alpha-i 62 --radius 100 $A
+for args in "--lambda -1" "--lambda 0" "--lambda abc" "--radius 0" "--temperature -3" "--viscosity nan" "--phi 0.5" \
+  "--phi -0.1" "--reflectance 1.5" "--reflectance -0.1" "--theta 181" "--theta -1" "--alpha-r 91" "--alpha-i 90" \
+  "--format xml" "--bogus 1" "--phi"; do
+  opt=${args%% *}
+  set -- --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15 \
+    --viscosity 1.0016 --phi 0.1 --theta 90 --alpha-r 10 --db "$db"
+  # replace the default of this option by the bad value
+  new=()
+  while [ $# -gt 0 ]; do
+    if [ "$1" = "$opt" ]; then shift 2; else new+=("$1"); shift; fi
+  done
+  bad "$opt" "${new[@]}" $args
+done
+for opt in lambda n-glass n-solvent alpha-i theta alpha-r radius temperature viscosity phi; do
+  set -- --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15 \
+    --viscosity 1.0016 --phi 0.1 --theta 90 --alpha-r 10 --db "$db"
+  new=()
+  while [ $# -gt 0 ]; do
+    if [ "$1" = "--$opt" ]; then shift 2; else new+=("$1"); shift; fi
+  done
+  bad "--$opt: required" "${new[@]}"
+done
+check "$q scene --help | grep -q 'back-reflection'"
+finish
