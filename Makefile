@@ -41,6 +41,7 @@ check: test sanitize
 bench: build
 	cmake --build $(BUILD) --target bench -j$(JOBS)
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b; done
+	@echo "== tests/bench/bench_query.sh"; bash tests/bench/bench_query.sh $(BUILD)/bin
 
 # Regenerate the shipped database (atomic replace of tables/ewdls.h5).
 tables: build
