@@ -1,13 +1,16 @@
 /* cmd_build.c: `ewdls-gen build --out FILE`: compute the tables of database schema
- * v1 and write them atomically (docs/database.md, "Contents").
+ * v2 and write them atomically (docs/database.md, "Contents").
  *
  * Stages (each a function below, each writing one group):
  *   /single_sphere  f_perp, f_par on a gap grid          (src/mobility)
  *   /g1             G1_perp, G1_par on a kd grid          (src/cluster average)
- *   /structure      S1, S2_self on the kd grid; S2_dist on (kd, Q_perp d, Q_par d)
- *   /self           Delta_par, Delta_perp(z1): two-sphere-plus-wall self part (src/cluster/self.c)
+ *   /structure      S1, S2_self on the kd grid
+ *   /self           Delta_par, Delta_perp(z1): two-sphere-plus-wall self part (gen/stage_self.c)
  *   /g2             G2_perp, G2_par on a kd grid 1e-3 .. 50 (src/cluster/g2.c)
- * The scene "table1" runs only what Table 1 needs (no S2_dist).
+ *   /h2             H2_dist components and S2_dist on (kd, Q_perp d, Q_par d) (gen/stage_dist.c)
+ * The scene (gen/scene.h) says which of them a run computes.  The two pair-mobility
+ * stages run first, through the sample cache (gen/samples.h); a shard (--shard I/N)
+ * stops after them, leaving its samples in the cache for `ewdls-gen merge`.
  */
 #define _POSIX_C_SOURCE 200809L /* sigaction, unlink */
 #include <math.h>
@@ -26,7 +29,10 @@
 #include "ewdls_wall.h"
 #include "gen_commands.h"
 #include "progress.h"
+#include "scene.h"
+#include "stage_dist.h"
 #include "stage_self.h"
+#include "ewdls_pair.h"
 
 static const char PROG[] = "ewdls-gen build";
 
@@ -38,12 +44,6 @@ static const char PROG[] = "ewdls-gen build";
 #define KD_MIN 1e-3
 #define KD_MAX 1e3
 #define POINTS_PER_DECADE 10
-/* S2_dist grid: the range the generator issue asks of H2_dist (kd 0.1..10,
- * Q_par d 0.2..20, Q_perp d 0..10). */
-#define DIST_NKD 21      /* log grid 0.1 .. 10 */
-#define DIST_NQPERP 21   /* 0 .. 10 step 0.5 */
-#define DIST_NQPAR 100   /* 0.2 .. 20 step 0.2 */
-
 static double *log_grid(double lo, double hi, size_t *n) {
   size_t m = (size_t)lround(log10(hi / lo) * POINTS_PER_DECADE) + 1;
   double *g = malloc(m * sizeof *g);
@@ -59,13 +59,24 @@ static double *log_grid(double lo, double hi, size_t *n) {
  * of the dataset, in its units), the per-quantity accuracy summary of the provenance. */
 static int put_data(ewdls_db_writer *w, const char *path, int rank, const size_t *dims, const char *const *axes,
                     const double *data, const double *err, const char *units, const char *description) {
-  int s = ewdls_db_writer_put(w, path, rank, dims, axes, data, err, units, description);
-  if (s) return s;
   size_t n = 1;
   for (int r = 0; r < rank; r++) n *= dims[r];
-  double m = 0.0;
-  for (size_t i = 0; i < n; i++)
-    if (err[i] > m) m = err[i];
+  /* Error estimates carry two significant digits (rounded up, so never smaller): the
+   * rest is noise, and the short mantissas compress well (docs/database.md). */
+  double *e = malloc(n * sizeof *e), m = 0.0;
+  if (!e) return ewdls_status_set(EWDLS_ENOMEM, "out of memory");
+  for (size_t i = 0; i < n; i++) {
+    e[i] = err[i];
+    if (err[i] > 0.0 && isfinite(err[i])) {
+      const double scale = pow(10.0, floor(log10(err[i])) - 1.0);
+      e[i] = ceil(err[i] / scale) * scale;
+      if (e[i] < err[i]) e[i] = nextafter(e[i], INFINITY);
+    }
+    if (e[i] > m) m = e[i];
+  }
+  int s = ewdls_db_writer_put(w, path, rank, dims, axes, data, e, units, description);
+  free(e);
+  if (s) return s;
   return ewdls_db_writer_set_attr_double(w, path, "max_abs_err", m);
 }
 
@@ -154,65 +165,22 @@ done:
   return s;
 }
 
-static int build_s2_dist(ewdls_db_writer *w) {
-  const size_t nk = DIST_NKD, np = DIST_NQPERP, nq = DIST_NQPAR, total = nk * np * nq;
-  double kd[DIST_NKD], qperp[DIST_NQPERP], qpar[DIST_NQPAR];
-  for (size_t i = 0; i < nk; i++) kd[i] = 0.1 * pow(10.0, 2.0 * (double)i / (double)(nk - 1));
-  for (size_t i = 0; i < np; i++) qperp[i] = 0.5 * (double)i;
-  for (size_t i = 0; i < nq; i++) qpar[i] = 0.2 * (double)(i + 1);
-  double *val = malloc(total * sizeof *val), *err = malloc(total * sizeof *err);
-  ewdls_structure_workspace *ws = ewdls_structure_workspace_alloc(EWDLS_STRUCTURE_WS_DEFAULT);
-  int s = EWDLS_SUCCESS;
-  if (!val || !err || !ws) {
-    s = ewdls_status_set(EWDLS_ENOMEM, "out of memory");
-    goto done;
-  }
-  progress pr;
-  progress_start(&pr, "s2_dist", total);
-  for (size_t i = 0; i < nk; i++) {
-    for (size_t j = 0; j < np; j++)
-      for (size_t k = 0; k < nq; k++) {
-        ewdls_result r;
-        if ((s = ewdls_structure_s2_dist(kd[i], qpar[k], qperp[j], ws, &r))) goto done;
-        val[(i * np + j) * nq + k] = r.val;
-        err[(i * np + j) * nq + k] = r.err;
-      }
-    progress_update(&pr, (i + 1) * np * nq, NULL);
-  }
-  progress_finish(&pr);
-  const size_t dims[3] = {nk, np, nq};
-  const char *axes[] = {"/structure/dist/kd", "/structure/dist/qperp", "/structure/dist/qpar"};
-  if ((s = ewdls_db_writer_put_axis(w, axes[0], nk, kd, "1", "kappa d"))) goto done;
-  if ((s = ewdls_db_writer_put_axis(w, axes[1], np, qperp, "1", "Q_perp d"))) goto done;
-  if ((s = ewdls_db_writer_put_axis(w, axes[2], nq, qpar, "1", "Q_par d"))) goto done;
-  s = put_data(w, "/structure/dist/S2_dist", 3, dims, axes, val, err, "1",
-                          "distinct part of S2 (forward delta(Q_par) term dropped)");
-done:
-  ewdls_structure_workspace_free(ws);
-  free(val);
-  free(err);
-  return s;
-}
-
 /* G2 grid: the generator issue's range kd = 1e-3 .. 50. */
 #define G2_KD_MAX 50.0
 
-static int build_self_and_g2(ewdls_db_writer *w, const stage_self_preset *p, int nthreads, const char *ckpt,
-                             int resume) {
-  double *gap = stage_self_gaps(p);
-  double *buf = malloc(4 * p->ngap * sizeof *buf);
+/* /self from the stage's arrays (dpa, dpe, epa, epe of p->ngap), then G2 from them. */
+static int build_self_and_g2(ewdls_db_writer *w, const stage_self_preset *p, const double *gap, double *const d[4]) {
   size_t nk = 0;
   double *kd = log_grid(KD_MIN, G2_KD_MAX, &nk);
   double *g = malloc(4 * nk * sizeof *g);
   ewdls_average_workspace *ws = ewdls_average_workspace_alloc();
   ewdls_g2_table *tab = NULL;
   int s = EWDLS_SUCCESS;
-  if (!gap || !buf || !kd || !g || !ws) {
+  if (!kd || !g || !ws) {
     s = ewdls_status_set(EWDLS_ENOMEM, "out of memory");
     goto done;
   }
-  double *dpa = buf, *dpe = buf + p->ngap, *epa = buf + 2 * p->ngap, *epe = buf + 3 * p->ngap;
-  if ((s = stage_self_run(p, gap, nthreads, ckpt, resume, dpa, dpe, epa, epe))) goto done;
+  const double *dpa = d[0], *dpe = d[1], *epa = d[2], *epe = d[3];
   const size_t n = p->ngap;
   const char *axes[] = {"/self/gap"};
   if ((s = ewdls_db_writer_add_group(w, "/self", "two-particle self part Delta(z1) of mu11 (ewdls_self.h)"))) goto done;
@@ -246,10 +214,28 @@ static int build_self_and_g2(ewdls_db_writer *w, const stage_self_preset *p, int
 done:
   ewdls_g2_table_free(tab);
   ewdls_average_workspace_free(ws);
-  free(gap);
-  free(buf);
   free(kd);
   free(g);
+  return s;
+}
+
+/* /h2 from the distinct stage's arrays (gen/stage_dist.h order: H_par, H_perp, H_I, H_R, S2_dist). */
+static int build_h2(ewdls_db_writer *w, const gen_scene *sc, double *const val[5], double *const err[5]) {
+  static const char *const name[5] = {"/h2/H_par", "/h2/H_perp", "/h2/H_I", "/h2/H_R", "/h2/S2_dist"};
+  static const char *const desc[5] = {
+      "distinct part H2_dist x.H.x per phi (THEORY.md §3)", "distinct part H2_dist z.H.z per phi",
+      "distinct part H_I = 2 Im H_zx per phi (Gamma has -(kappa/2) Q_par H_I, docs/derivations/experiment.md)",
+      "distinct part H_R = 2 Re H_xz per phi (odd in Q_perp)",
+      "distinct part of S2 (forward delta(Q_par) term dropped), THEORY.md §3"};
+  const size_t dims[3] = {sc->nkd, sc->nqperp, sc->nqpar};
+  const char *axes[] = {"/h2/kd", "/h2/qperp", "/h2/qpar"};
+  int s;
+  if ((s = ewdls_db_writer_add_group(w, "/h2", "distinct parts H2_dist(kappa, Q) and S2_dist(kappa, Q) (ewdls_dist.h)")) ||
+      (s = ewdls_db_writer_put_axis(w, axes[0], sc->nkd, sc->kd, "1", "kappa d")) ||
+      (s = ewdls_db_writer_put_axis(w, axes[1], sc->nqperp, sc->qperp, "1", "Q_perp d")) ||
+      (s = ewdls_db_writer_put_axis(w, axes[2], sc->nqpar, sc->qpar, "1", "Q_par d")))
+    return s;
+  for (int c = 0; c < 5 && !s; c++) s = put_data(w, name[c], 3, dims, axes, val[c], err[c], c < 4 ? "mu0" : "1", desc[c]);
   return s;
 }
 
@@ -273,40 +259,83 @@ static void install_cleanup(const char *path) {
   sigaction(SIGTERM, &sa, NULL);
 }
 
+/* --shard I/N: 0 <= I < N <= SHARD_MAX. */
+#define SHARD_MAX 100000
+static int parse_shard(const char *text, int *i, int *n) {
+  char tail;
+  if (!text || sscanf(text, "%d/%d%c", i, n, &tail) != 2 || *n < 1 || *n > SHARD_MAX || *i < 0 || *i >= *n) {
+    char shown[64];
+    ewdls_cli_printable(text ? text : "", shown, sizeof shown);
+    return ewdls_status_set(EWDLS_EINVAL, "--shard: '%s' is not I/N with 0 <= I < N <= %d", shown, SHARD_MAX);
+  }
+  return EWDLS_SUCCESS;
+}
+
+/* Open the sample cache: load `path` if it exists.  A cache of another solver is
+ * stale: with --cache it is replaced (warning), as a --resume checkpoint refused. */
+static int open_cache(const char *path, int explicit_cache, int load, ewdls_cache **c) {
+  *c = ewdls_cache_alloc(EWDLS_PAIR_SOLVER_ID);
+  if (!*c) return EWDLS_ENOMEM;
+  if (!load || access(path, F_OK) != 0) return EWDLS_SUCCESS;
+  int s = ewdls_cache_load(*c, path);
+  if (s == EWDLS_EINVAL && explicit_cache) {
+    fprintf(stderr, "ewdls-gen build: warning: %s; starting a new cache there\n", ewdls_status_message());
+    ewdls_cache_free(*c);
+    *c = ewdls_cache_alloc(EWDLS_PAIR_SOLVER_ID);
+    return *c ? EWDLS_SUCCESS : EWDLS_ENOMEM;
+  }
+  if (s) {
+    char m[600];
+    snprintf(m, sizeof m, "%s", ewdls_status_message());
+    return ewdls_status_set(s == EWDLS_EIO ? EWDLS_EIO : EWDLS_EINVAL, "%s: %s%s", explicit_cache ? "--cache" : "--resume", m,
+                            explicit_cache ? "" : "; remove the checkpoint");
+  }
+  fprintf(stderr, "ewdls-gen build: %zu mobility samples from %s\n", ewdls_cache_size(*c), path);
+  return EWDLS_SUCCESS;
+}
+
 int gen_cmd_build(int argc, char **argv) {
   ewdls_cli_option opts[] = {
       {"out", 1, "FILE", "database to write (replaced atomically when complete)", NULL},
-      {"scene", 1, "NAME", "all (default: the whole database) or table1 (only what Table 1 needs)", NULL},
+      {"scene", 1, "NAME|FILE", "all (default: the whole database), table1 (only what Table 1 needs) or a scene file",
+       NULL},
       {"accuracy", 1, "LEVEL", "draft, standard (default) or high (docs/accuracy.md); smoke for tests", NULL},
       {"threads", 1, "N", "OpenMP threads (default 1; results do not depend on N)", NULL},
-      {"resume", 0, "", "reuse the finished part of an interrupted run (checkpoint FILE.ckpt)", NULL},
+      {"resume", 0, "", "continue an interrupted run from its checkpoint FILE.ckpt.h5", NULL},
+      {"cache", 1, "CACHE", "mobility-sample cache: reused if it exists, updated as the run goes, kept", NULL},
+      {"shard", 1, "I/N", "compute only shard I of N of the mobility samples into --cache, write no database", NULL},
   };
   const size_t nopts = sizeof opts / sizeof *opts;
   int s;
   {
-    const int r = ewdls_cli_begin(argc, argv, PROG, opts, nopts, "ewdls-gen build --out FILE [--scene all|table1] [--accuracy LEVEL] [--threads N]",
-                         "Compute the database tables (single-sphere mobilities, G1, S1, S2_self,\n"
-                         "S2_dist, the two-sphere self part Delta(z1) and G2, each with its error\n"
-                         "estimate) and write them to FILE\n"
-                         "through a temporary file renamed on success.  Progress on stderr.");
+    const int r = ewdls_cli_begin(
+        argc, argv, PROG, opts, nopts,
+        "ewdls-gen build --out FILE [--scene all|table1|FILE] [--accuracy LEVEL] [--threads N] [--cache CACHE] "
+        "[--shard I/N] [--resume]",
+        "Compute the database tables (single-sphere mobilities, G1, S1, S2_self, the\n"
+        "two-sphere self part Delta(z1), G2, and the distinct parts H2_dist, S2_dist on the\n"
+        "(kd, Q_perp d, Q_par d) grid, each with its error estimate) and write them to FILE\n"
+        "through a temporary file renamed on success.  Pair mobilities are cached by\n"
+        "configuration, multipole order and solver version; shards of the sample list\n"
+        "(--shard) fill separate caches that `ewdls-gen merge` joins exactly.  Progress on stderr.");
     if (r >= 0) return r;
   }
   const char *out = ewdls_cli_value(opts, nopts, "out");
-  if (!out) {
+  const char *cache_opt = ewdls_cli_value(opts, nopts, "cache"), *shard_opt = ewdls_cli_value(opts, nopts, "shard");
+  int shard_i = 0, shard_n = 1;
+  if (shard_opt && (s = parse_shard(shard_opt, &shard_i, &shard_n))) return ewdls_cli_fail(PROG, s);
+  if (shard_opt && !cache_opt) {
+    ewdls_status_set(EWDLS_EINVAL, "--shard: needs --cache CACHE (where the shard's samples go)");
+    return ewdls_cli_fail(PROG, EWDLS_EINVAL);
+  }
+  if (!out && !shard_opt) {
     ewdls_status_set(EWDLS_EINVAL, "--out: required");
     return ewdls_cli_fail(PROG, EWDLS_EINVAL);
   }
-  const char *scene = ewdls_cli_value(opts, nopts, "scene");
-  if (scene && strcmp(scene, "all") != 0 && strcmp(scene, "table1") != 0) {
-    char shown[64];
-    ewdls_cli_printable(scene, shown, sizeof shown);
-    ewdls_status_set(EWDLS_EINVAL, "--scene: '%s' is not one of all, table1", shown);
-    return ewdls_cli_fail(PROG, EWDLS_EINVAL);
-  }
-  const int full = !scene || strcmp(scene, "all") == 0;
   const char *acc = ewdls_cli_value(opts, nopts, "accuracy");
   const stage_self_preset *preset = stage_self_preset_find(acc ? acc : "standard");
-  if (!preset) {
+  const stage_dist_preset *dpreset = stage_dist_preset_find(acc ? acc : "standard");
+  if (!preset || !dpreset) {
     char shown[64];
     ewdls_cli_printable(acc, shown, sizeof shown);
     ewdls_status_set(EWDLS_EINVAL, "--accuracy: '%s' is not one of draft, standard, high, smoke", shown);
@@ -320,37 +349,91 @@ int gen_cmd_build(int argc, char **argv) {
     ewdls_status_set(EWDLS_EINVAL, "--threads: %g is not a whole number", th);
     return ewdls_cli_fail(PROG, EWDLS_EINVAL);
   }
-  ewdls_db_writer *w = NULL;
+  gen_scene sc;
+  if ((s = gen_scene_load(ewdls_cli_value(opts, nopts, "scene"), &sc))) {
+    char m[600];
+    snprintf(m, sizeof m, "%s", ewdls_status_message());
+    ewdls_status_set(EWDLS_EINVAL, "--scene: %s", m);
+    return ewdls_cli_fail(PROG, EWDLS_EINVAL);
+  }
   char ckpt[4096];
-  if (snprintf(ckpt, sizeof ckpt, "%s.ckpt", out) >= (int)sizeof ckpt) {
+  if (snprintf(ckpt, sizeof ckpt, "%s.ckpt.h5", out ? out : "") >= (int)sizeof ckpt) {
+    gen_scene_free(&sc);
     ewdls_status_set(EWDLS_EINVAL, "--out: path too long");
     return ewdls_cli_fail(PROG, EWDLS_EINVAL);
   }
-  char params[768];
+  const int resume = ewdls_cli_value(opts, nopts, "resume") != NULL;
+  samples_ctx ctx = {NULL, cache_opt ? cache_opt : ckpt, (int)th, shard_i, shard_n, 0, 0};
+  ewdls_db_writer *w = NULL;
+  double *gap = NULL, *dself = NULL, *hbuf = NULL;
+  int complete = 1, c2 = 1;
+  if ((s = open_cache(ctx.save_path, cache_opt != NULL, cache_opt || resume, &ctx.cache))) goto fail;
+  /* 1. the pair-mobility stages */
+  const size_t nh = sc.nkd * sc.nqperp * sc.nqpar;
+  if (sc.g2) {
+    gap = stage_self_gaps(preset);
+    dself = malloc(4 * preset->ngap * sizeof *dself);
+    if (!gap || !dself) { s = ewdls_status_set(EWDLS_ENOMEM, "out of memory"); goto fail; }
+    const size_t n = preset->ngap;
+    if ((s = stage_self_run(preset, gap, &ctx, dself, dself + n, dself + 2 * n, dself + 3 * n, &complete))) goto fail;
+  }
+  double *hval[5], *herr[5];
+  if (nh) {
+    if (!(hbuf = malloc(10 * nh * sizeof *hbuf))) { s = ewdls_status_set(EWDLS_ENOMEM, "out of memory"); goto fail; }
+    for (int c = 0; c < 5; c++) hval[c] = hbuf + (size_t)c * nh, herr[c] = hbuf + (size_t)(5 + c) * nh;
+    if ((s = stage_dist_run(dpreset, sc.nkd, sc.kd, sc.nqperp, sc.qperp, sc.nqpar, sc.qpar, &ctx, hval, herr, &c2)))
+      goto fail;
+  }
+  if (shard_n > 1 || !complete || !c2) {
+    fprintf(stderr,
+            "ewdls-gen build: shard %d/%d: %zu samples computed, %zu reused; cache %s holds %zu.\n"
+            "  Merge the shards' caches with `ewdls-gen merge --out ALL CACHE...`, then run build --cache ALL.\n",
+            shard_i, shard_n, ctx.computed, ctx.reused, ctx.save_path, ewdls_cache_size(ctx.cache));
+    if (!complete || !c2 || !out) {
+      ewdls_cache_free(ctx.cache);
+      gen_scene_free(&sc);
+      free(gap), free(dself), free(hbuf);
+      return 0;
+    }
+  }
+  /* 2. the tables */
+  char params[1024];
   snprintf(params, sizeof params,
-           "{\"gap\": [%g, %g, %d], \"kd\": [%g, %g, %d], \"s2_dist\": {\"kd\": [0.1, 10, %d], "
-           "\"qperp\": [0, 10, %d], \"qpar\": [0.2, 20, %d]}, \"average_epsabs\": %g, \"structure_epsrel\": %g, "
-           "\"scene\": \"%s\", \"accuracy\": \"%s\", \"pair_order\": %d, \"self_rule\": [%d, %d, %d], "
-           "\"self_rule_coarse\": [%d, %d, %d], \"self_ngap\": %zu}",
-           GAP_MIN, GAP_MAX, POINTS_PER_DECADE, KD_MIN, KD_MAX, POINTS_PER_DECADE, DIST_NKD, DIST_NQPERP,
-           DIST_NQPAR, EWDLS_AVERAGE_EPSABS, EWDLS_STRUCTURE_EPSREL, full ? "all" : "table1", preset->name,
-           preset->order, preset->fine.n_contact, preset->fine.n_far, preset->fine.n_angle,
-           preset->coarse.n_contact, preset->coarse.n_far, preset->coarse.n_angle, preset->ngap);
+           "{\"gap\": [%g, %g, %d], \"kd\": [%g, %g, %d], \"h2\": {\"nkd\": %zu, \"nqperp\": %zu, \"nqpar\": %zu, "
+           "\"plan_level\": %d, \"order\": %d}, \"average_epsabs\": %g, \"structure_epsrel\": %g, "
+           "\"scene\": \"%s\", \"accuracy\": \"%s\", \"pair_solver\": \"%s\", \"pair_order\": %d, "
+           "\"self_rule\": [%d, %d, %d], \"self_rule_coarse\": [%d, %d, %d], \"self_ngap\": %zu}",
+           GAP_MIN, GAP_MAX, POINTS_PER_DECADE, KD_MIN, KD_MAX, POINTS_PER_DECADE, sc.nkd, sc.nqperp, sc.nqpar,
+           dpreset->plan_level, dpreset->order, EWDLS_AVERAGE_EPSABS, EWDLS_STRUCTURE_EPSREL, sc.name,
+           preset->name, EWDLS_PAIR_SOLVER_ID, preset->order, preset->fine.n_contact, preset->fine.n_far,
+           preset->fine.n_angle, preset->coarse.n_contact, preset->coarse.n_far, preset->coarse.n_angle,
+           preset->ngap);
   if ((s = ewdls_db_writer_alloc(out, &w))) goto fail;
   install_cleanup(ewdls_db_writer_temp_path(w));
   if ((s = ewdls_db_writer_set_provenance(w, "ewdls-gen", EWDLS_VERSION, EWDLS_GIT_COMMIT, params))) goto fail;
-  if ((s = build_single_sphere(w))) goto fail;
-  if ((s = build_g1_and_self(w))) goto fail;
-  if (full && (s = build_s2_dist(w))) goto fail;
-  if ((s = build_self_and_g2(w, preset, (int)th, ckpt, ewdls_cli_value(opts, nopts, "resume") != NULL))) goto fail;
+  if (sc.single_sphere && (s = build_single_sphere(w))) goto fail;
+  if (sc.g1 && (s = build_g1_and_self(w))) goto fail;
+  if (sc.g2) {
+    const size_t n = preset->ngap;
+    double *const d[4] = {dself, dself + n, dself + 2 * n, dself + 3 * n};
+    if ((s = build_self_and_g2(w, preset, gap, d))) goto fail;
+  }
+  if (nh && (s = build_h2(w, &sc, hval, herr))) goto fail;
   if ((s = ewdls_db_writer_commit(w))) goto fail;
   temp_path = NULL;
   ewdls_db_writer_free(w);
-  remove(ckpt); /* the database is complete: nothing left to resume */
-  fprintf(stderr, "ewdls-gen build: wrote %s\n", out);
+  if (!cache_opt) remove(ckpt); /* the database is complete: nothing left to resume */
+  fprintf(stderr, "ewdls-gen build: wrote %s (%zu mobility samples computed, %zu reused)\n", out, ctx.computed,
+          ctx.reused);
+  ewdls_cache_free(ctx.cache);
+  gen_scene_free(&sc);
+  free(gap), free(dself), free(hbuf);
   return 0;
 fail:
   temp_path = NULL;
   ewdls_db_writer_free(w);
+  ewdls_cache_free(ctx.cache);
+  gen_scene_free(&sc);
+  free(gap), free(dself), free(hbuf);
   return ewdls_cli_fail(PROG, s);
 }

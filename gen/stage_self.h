@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "ewdls_self.h"
+#include "samples.h"
 
 /* One accuracy preset (docs/accuracy.md): multipole order and quadrature sizes; the
  * error estimate compares with the coarse rule at the same order and at order - 2. */
@@ -23,13 +24,11 @@ const stage_self_preset *stage_self_preset_find(const char *name);
 /* The gap grid of a preset (ngap increasing points, docs/derivations/self-part.md); malloc'd. */
 double *stage_self_gaps(const stage_self_preset *p);
 
-/* Delta_par, Delta_perp and their error estimates at every gap (arrays of ngap),
- * using nthreads OpenMP threads; progress on stderr.  Bitwise independent of
- * nthreads (each configuration is computed alone; sums run in a fixed order).
- * checkpoint (may be NULL): after every finished gap its results are appended (in
- * %.17g, so they read back exactly) and flushed to disk; with resume, gaps already in
- * a checkpoint written by the same program version and preset are not recomputed. */
-int stage_self_run(const stage_self_preset *p, const double *gaps, int nthreads, const char *checkpoint,
-                   int resume, double *dpar, double *dperp, double *epar, double *eperp);
+/* Delta_par, Delta_perp and their error estimates at every gap (arrays of ngap).  The
+ * mobility samples come from samples_run (cache, threads, shard); *complete = 0 if a
+ * shard left some out (then the outputs are not set).  Bitwise independent of the
+ * thread count and of the shard split (sums run in a fixed order). */
+int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *ctx, double *dpar, double *dperp,
+                   double *epar, double *eperp, int *complete);
 
 #endif

@@ -33,6 +33,12 @@ struct ewdls_dist_plan {
   size_t *pq; /* point -> index of its q in q[] */
   size_t nq;
   double *q; /* distinct Q_par a */
+  /* The (u, delta) weights depend on the point only through k (u) and (k, p) (delta):
+   * they are stored once per distinct value, so a grid of 2e5 points costs megabytes. */
+  size_t *pk, *pkp; /* point -> index into k[], kp[] */
+  size_t nk, nkp;
+  double *k;  /* distinct kappa a */
+  double *kp; /* distinct (kappa a, Q_perp a) pairs, interleaved */
   int N, Nz;
   size_t nu, nd;
   double *u, *dd;
@@ -45,8 +51,8 @@ struct ewdls_dist_plan {
   double *wfirst, *wfirst_h; /* [nd][nq][3][N+1], [nd][nq][3][N/2+1] */
   double *wcom, *wcom_h;     /* [K][nq][3][N+1], half */
   double *tailI;             /* [K+1][nq][3][2]: int_{E_m}^inf rho^{1-p} J_n(q rho) */
-  double *wu, *wuh;          /* [np][nu] */
-  double *wdc, *wdch, *wds, *wdsh; /* [np][nd] */
+  double *wu, *wuh;          /* [nk][nu] */
+  double *wdc, *wdch, *wds, *wdsh; /* [nkp][nd] */
   int tail_pow[2];
 };
 
@@ -261,6 +267,10 @@ void ewdls_dist_plan_free(ewdls_dist_plan *P) {
   free(P->pts);
   free(P->pq);
   free(P->q);
+  free(P->pk);
+  free(P->pkp);
+  free(P->k);
+  free(P->kp);
   free(P->u);
   free(P->dd);
   free(P->pm);
@@ -316,6 +326,16 @@ static double rho_min_of(double d) {
   return r;
 }
 
+/* Index of (x, y) among the n distinct entries of list (stride 1: x only, 2: (x, y)),
+ * appended if new.  Scans from the end: grids list points in runs of equal values. */
+static size_t distinct_index(double *list, size_t *n, double x, double y, int stride) {
+  for (size_t j = *n; j-- > 0;)
+    if (list[stride * j] == x && (stride == 1 || list[stride * j + 1] == y)) return j;
+  list[stride * *n] = x;
+  if (stride == 2) list[stride * *n + 1] = y;
+  return (*n)++;
+}
+
 ewdls_dist_plan *ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts,
                                        const ewdls_dist_accuracy *acc) {
   if (!pts || !acc || np == 0) {
@@ -346,17 +366,19 @@ ewdls_dist_plan *ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts,
   P->pts = malloc(np * sizeof *P->pts);
   P->pq = malloc(np * sizeof *P->pq);
   P->q = malloc(np * sizeof *P->q);
-  if (!P->pts || !P->pq || !P->q) { fail = 1; goto done; }
+  P->pk = malloc(np * sizeof *P->pk);
+  P->pkp = malloc(np * sizeof *P->pkp);
+  P->k = malloc(np * sizeof *P->k);
+  P->kp = malloc(2 * np * sizeof *P->kp);
+  if (!P->pts || !P->pq || !P->q || !P->pk || !P->pkp || !P->k || !P->kp) { fail = 1; goto done; }
   memcpy(P->pts, pts, np * sizeof *pts);
   double kmin = INFINITY, qmax = 0.0;
   for (size_t i = 0; i < np; i++) {
-    double q = 0.5 * pts[i].qpar;
-    size_t j;
-    for (j = 0; j < P->nq; j++)
-      if (P->q[j] == q) break;
-    if (j == P->nq) P->q[P->nq++] = q;
-    P->pq[i] = j;
-    kmin = fmin(kmin, 0.5 * pts[i].kd);
+    const double q = 0.5 * pts[i].qpar, k = 0.5 * pts[i].kd, p = 0.5 * pts[i].qperp;
+    P->pq[i] = distinct_index(P->q, &P->nq, q, 0.0, 1);
+    P->pk[i] = distinct_index(P->k, &P->nk, k, 0.0, 1);
+    P->pkp[i] = distinct_index(P->kp, &P->nkp, k, p, 2);
+    kmin = fmin(kmin, k);
     qmax = fmax(qmax, q);
   }
   /* (u, delta) nodes: shared panel ends, global index panel*Nz + j. */
@@ -429,8 +451,9 @@ ewdls_dist_plan *ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts,
         }
         if (r == 0) { /* contact: admissible for the rounded z2 - z1 as well */
           const double dz = z2 - z1;
-          if (rho * rho + dz * dz < 4.0) rho = fmax(rho, sqrt(fmax(0.0, (2.0 - dz) * (2.0 + dz))));
-          for (int it = 0; it < 8 && rho * rho + dz * dz < 4.0; it++) rho = nextafter(rho, INFINITY);
+          /* the solver's admissibility test is hypot(rho, dz) >= 2 (src/config/config.c) */
+          if (hypot(rho, dz) < 2.0) rho = fmax(rho, sqrt(fmax(0.0, (2.0 - dz) * (2.0 + dz))));
+          for (int it = 0; it < 16 && hypot(rho, dz) < 2.0; it++) rho = nextafter(rho, INFINITY);
         }
         P->cz1[o + r] = z1;
         P->cz2[o + r] = z2;
@@ -474,18 +497,18 @@ ewdls_dist_plan *ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts,
           P->tailI[(((size_t)m * nq + iq) * 3 + n) * 2 + t] = pow(q, p - 2) * v;
         }
   }
-  /* per-point (u, delta) weights */
-  P->wu = calloc(np * P->nu, sizeof(double));
-  P->wuh = calloc(np * P->nu, sizeof(double));
-  P->wdc = calloc(np * P->nd, sizeof(double));
-  P->wdch = calloc(np * P->nd, sizeof(double));
-  P->wds = calloc(np * P->nd, sizeof(double));
-  P->wdsh = calloc(np * P->nd, sizeof(double));
+  /* (u, delta) weights: per distinct k (u) and per distinct (k, p) (delta) */
+  P->wu = calloc(P->nk * P->nu, sizeof(double));
+  P->wuh = calloc(P->nk * P->nu, sizeof(double));
+  P->wdc = calloc(P->nkp * P->nd, sizeof(double));
+  P->wdch = calloc(P->nkp * P->nd, sizeof(double));
+  P->wds = calloc(P->nkp * P->nd, sizeof(double));
+  P->wdsh = calloc(P->nkp * P->nd, sizeof(double));
   if (!P->wu || !P->wuh || !P->wdc || !P->wdch || !P->wds || !P->wdsh) { fail = 1; goto done; }
-  for (size_t i = 0; i < np; i++) {
-    zpar zp = {0.5 * pts[i].kd, 0.5 * pts[i].qperp};
+  const int nzh = Nz / 2;
+  for (size_t i = 0; i < P->nk; i++) {
+    zpar zp = {P->k[i], 0.0};
     double wf[2 * (NZ_MAX + 1)], wh[2 * (NZ_MAX / 2 + 1)];
-    const int nzh = Nz / 2;
     for (int p = 0; p < nup; p++) {
       memset(wf, 0, sizeof wf);
       memset(wh, 0, sizeof wh);
@@ -493,6 +516,10 @@ ewdls_dist_plan *ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts,
       for (int j = 0; j <= Nz; j++) P->wu[i * P->nu + (size_t)p * Nz + j] += wf[j];
       for (int j = 0; j <= nzh; j++) P->wuh[i * P->nu + (size_t)p * Nz + 2 * j] += wh[j];
     }
+  }
+  for (size_t i = 0; i < P->nkp; i++) {
+    zpar zp = {P->kp[2 * i], P->kp[2 * i + 1]};
+    double wf[2 * (NZ_MAX + 1)], wh[2 * (NZ_MAX / 2 + 1)];
     for (int p = 0; p < ndp; p++) {
       memset(wf, 0, sizeof wf);
       memset(wh, 0, sizeof wh);
@@ -626,9 +653,10 @@ int ewdls_dist_execute(const ewdls_dist_plan *P, const double (*mu)[3][3], ewdls
       }
     for (size_t ip = 0; ip < P->np; ip++) {
       if (P->pq[ip] != iq) continue;
-      const double *wu = P->wu + ip * P->nu, *wuh = P->wuh + ip * P->nu;
-      const double *wc = P->wdc + ip * P->nd, *wch = P->wdch + ip * P->nd;
-      const double *ws = P->wds + ip * P->nd, *wsh = P->wdsh + ip * P->nd;
+      const size_t ik = P->pk[ip], ikp = P->pkp[ip];
+      const double *wu = P->wu + ik * P->nu, *wuh = P->wuh + ik * P->nu;
+      const double *wc = P->wdc + ikp * P->nd, *wch = P->wdch + ikp * P->nd;
+      const double *ws = P->wds + ikp * P->nd, *wsh = P->wdsh + ikp * P->nd;
       double s[4] = {0}, sh[4] = {0}, se[4] = {0};
       for (size_t i = 0; i < P->nu; i++) {
         double r[4] = {0}, rh[4] = {0}, re[4] = {0};

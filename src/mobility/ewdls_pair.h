@@ -44,6 +44,12 @@
  * L = 6 already gives 7e-7 at mid-range in ~5 ms, L = 8 2e-8 in ~20 ms. */
 #define EWDLS_PAIR_ORDER_DEFAULT 12
 
+/* Identity of the solver's hydrodynamics for the generator's mobility-sample cache
+ * (src/cache/ewdls_cache.h): change it with any change that alters a result (images,
+ * projections, lubrication corrections), so that stale samples are never reused.
+ * The generator always runs with the default options (lubrication and wall on). */
+#define EWDLS_PAIR_SOLVER_ID "ewdls-pair multipole+images+lubrication v1"
+
 typedef struct ewdls_pair_workspace ewdls_pair_workspace;
 
 typedef struct {

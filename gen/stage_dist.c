@@ -1,0 +1,122 @@
+/* stage_dist.c: H2_dist samples and integrals (stage_dist.h). */
+#include "stage_dist.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ewdls_dist.h"
+#include "ewdls_structure.h"
+#include "progress.h"
+
+static const stage_dist_preset PRESETS[] = {
+    {"smoke", 0, 4},
+    {"draft", 0, 6},
+    {"standard", 1, 8},
+    {"high", 2, 10},
+};
+
+const stage_dist_preset *stage_dist_preset_find(const char *name) {
+  for (size_t i = 0; i < sizeof PRESETS / sizeof *PRESETS; i++)
+    if (name && strcmp(PRESETS[i].name, name) == 0) return &PRESETS[i];
+  return NULL;
+}
+
+/* Tiers (units a), from the convergence of the solver (docs/hydrodynamics.md and
+ * `ewdls-gen mobility --order`): with both spheres at least FAR_Z above the wall and
+ * at least FAR_S apart, order 4 leaves errors of 5e-9 in mu12 (the (4, 6, 8)
+ * configuration of tests/bench/bench_pair.c); well separated spheres nearer the wall
+ * keep a relative error of ~1e-3 at order 4 and ~3e-4 at order 6 (the near-wall
+ * sphere's own multipoles), so they get L - 2 (at least 4). */
+#define FAR_S 6.0
+#define FAR_Z 3.0
+#define ORDER_FAR 4
+
+int stage_dist_order(double z1, double z2, double rho, int L) {
+  const double dz = z2 - z1, s = sqrt(rho * rho + dz * dz), zmin = fmin(z1, z2);
+  if (s < FAR_S) return L;
+  if (zmin >= FAR_Z) return L < ORDER_FAR ? L : ORDER_FAR;
+  return L - 2 < ORDER_FAR ? (L < ORDER_FAR ? L : ORDER_FAR) : L - 2;
+}
+
+/* The order of the truncation-error estimate: L - 2, but L - 1 for the far tier's
+ * order 4 (order 2 would overstate its error by orders of magnitude). */
+static int order_lower(int L) { return L <= ORDER_FAR ? (L > 1 ? L - 1 : 1) : L - 2; }
+
+static int s2_grid(size_t nk, const double *kd, size_t nqp, const double *qperp, size_t nqa, const double *qpar,
+                   double *val, double *err) {
+  ewdls_structure_workspace *ws = ewdls_structure_workspace_alloc(EWDLS_STRUCTURE_WS_DEFAULT);
+  if (!ws) return ewdls_status_set(EWDLS_ENOMEM, "out of memory");
+  int s = EWDLS_SUCCESS;
+  progress pr;
+  progress_start(&pr, "s2_dist", nk * nqp * nqa);
+  for (size_t i = 0; i < nk && !s; i++) {
+    for (size_t j = 0; j < nqp && !s; j++)
+      for (size_t k = 0; k < nqa && !s; k++) {
+        ewdls_result r;
+        s = ewdls_structure_s2_dist(kd[i], qpar[k], qperp[j], ws, &r);
+        val[(i * nqp + j) * nqa + k] = r.val;
+        err[(i * nqp + j) * nqa + k] = r.err;
+      }
+    progress_update(&pr, (i + 1) * nqp * nqa, NULL);
+  }
+  progress_finish(&pr);
+  ewdls_structure_workspace_free(ws);
+  return s;
+}
+
+int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size_t nqp, const double *qperp,
+                   size_t nqa, const double *qpar, samples_ctx *ctx, double *out[5], double *err[5],
+                   int *complete) {
+  const size_t np = nk * nqp * nqa;
+  ewdls_dist_accuracy acc;
+  int s = ewdls_dist_accuracy_preset(p->plan_level, &acc);
+  if (s) return s;
+  ewdls_dist_point *pts = malloc(np * sizeof *pts);
+  if (!pts) return ewdls_status_set(EWDLS_ENOMEM, "out of memory (%zu H2 points)", np);
+  for (size_t i = 0; i < nk; i++)
+    for (size_t j = 0; j < nqp; j++)
+      for (size_t k = 0; k < nqa; k++) pts[(i * nqp + j) * nqa + k] = (ewdls_dist_point){kd[i], qpar[k], qperp[j]};
+  ewdls_dist_plan *plan = ewdls_dist_plan_alloc(np, pts, &acc);
+  free(pts);
+  if (!plan) return EWDLS_EFAILED;
+  size_t n;
+  const double *z1, *z2, *rho;
+  ewdls_dist_plan_configs(plan, &n, &z1, &z2, &rho);
+  ewdls_cache_key *keys = malloc(2 * n * sizeof *keys);
+  ewdls_cache_value *val = malloc(2 * n * sizeof *val);
+  double(*mu)[3][3] = malloc(2 * n * sizeof *mu);
+  ewdls_dist_value *hv = malloc(2 * np * sizeof *hv);
+  if (!keys || !val || !mu || !hv) {
+    s = ewdls_status_set(EWDLS_ENOMEM, "out of memory (%zu H2 samples)", n);
+    goto done;
+  }
+  for (size_t i = 0; i < n; i++) {
+    const int L = stage_dist_order(z1[i], z2[i], rho[i], p->order);
+    keys[i] = (ewdls_cache_key){z1[i], z2[i], rho[i], L};
+    keys[n + i] = (ewdls_cache_key){z1[i], z2[i], rho[i], order_lower(L)};
+  }
+  fprintf(stderr, "ewdls-gen: distinct part: %zu configurations (x2 orders) for %zu grid points\n", n, np);
+  if ((s = samples_run(ctx, "distinct part", 2 * n, keys, val, complete)) || !*complete) goto done;
+  for (size_t i = 0; i < 2 * n; i++) memcpy(mu[i], val[i].mu12, sizeof mu[i]);
+  if ((s = ewdls_dist_execute(plan, (const double(*)[3][3])mu, hv)) ||
+      (s = ewdls_dist_execute(plan, (const double(*)[3][3])(mu + n), hv + np)))
+    goto done;
+  for (size_t i = 0; i < np; i++) {
+    const ewdls_result *h[4] = {&hv[i].par, &hv[i].perp, &hv[i].hi, &hv[i].hr};
+    const ewdls_result *l[4] = {&hv[np + i].par, &hv[np + i].perp, &hv[np + i].hi, &hv[np + i].hr};
+    for (int c = 0; c < 4; c++) {
+      out[c][i] = h[c]->val;
+      err[c][i] = h[c]->err + fabs(h[c]->val - l[c]->val);
+    }
+  }
+  s = s2_grid(nk, kd, nqp, qperp, nqa, qpar, out[4], err[4]);
+done:
+  ewdls_dist_plan_free(plan);
+  free(keys);
+  free(val);
+  free(mu);
+  free(hv);
+  return s;
+}

@@ -1,0 +1,231 @@
+/* cache.c: the mobility-sample cache (ewdls_cache.h): an open-addressing hash table of
+ * (configuration, order) -> (mu11, mu12), stored in an HDF5 file through src/db. */
+#define _POSIX_C_SOURCE 200809L /* strdup */
+#include "ewdls_cache.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ewdls_db.h"
+
+#define NKEY 4
+#define NVAL 18
+
+typedef struct {
+  ewdls_cache_key k;
+  ewdls_cache_value v;
+} entry;
+
+struct ewdls_cache {
+  char *solver;
+  entry *e;     /* entries in insertion order */
+  size_t n, cap;
+  size_t *slot; /* hash slots: entry index + 1, 0 = empty; nslot a power of two */
+  size_t nslot;
+};
+
+/* splitmix64 finaliser (Steele, Lea & Flood 2014): mixes the key's bit patterns. */
+static uint64_t mix(uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+static uint64_t bits(double x) {
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u;
+}
+
+static uint64_t key_hash(const ewdls_cache_key *k) {
+  uint64_t h = mix(bits(k->z1));
+  h = mix(h ^ bits(k->z2));
+  h = mix(h ^ bits(k->rho));
+  return mix(h ^ (uint64_t)(unsigned)k->order);
+}
+
+static int key_eq(const ewdls_cache_key *a, const ewdls_cache_key *b) {
+  return bits(a->z1) == bits(b->z1) && bits(a->z2) == bits(b->z2) && bits(a->rho) == bits(b->rho) &&
+         a->order == b->order;
+}
+
+/* Total order on keys for the sorted file: z1, z2, rho, order. */
+static int key_cmp(const void *pa, const void *pb) {
+  const ewdls_cache_key *a = &((const entry *)pa)->k, *b = &((const entry *)pb)->k;
+  if (a->z1 != b->z1) return a->z1 < b->z1 ? -1 : 1;
+  if (a->z2 != b->z2) return a->z2 < b->z2 ? -1 : 1;
+  if (a->rho != b->rho) return a->rho < b->rho ? -1 : 1;
+  return (a->order > b->order) - (a->order < b->order);
+}
+
+ewdls_cache *ewdls_cache_alloc(const char *solver_id) {
+  if (!solver_id) {
+    ewdls_status_set(EWDLS_EINVAL, "ewdls_cache_alloc: NULL solver id");
+    return NULL;
+  }
+  ewdls_cache *c = calloc(1, sizeof *c);
+  if (c) c->solver = strdup(solver_id);
+  if (c) c->nslot = 1024;
+  if (c) c->slot = calloc(c->nslot, sizeof *c->slot);
+  if (!c || !c->solver || !c->slot) {
+    ewdls_cache_free(c);
+    ewdls_status_set(EWDLS_ENOMEM, "out of memory for the mobility cache");
+    return NULL;
+  }
+  return c;
+}
+
+void ewdls_cache_free(ewdls_cache *c) {
+  if (!c) return;
+  free(c->solver);
+  free(c->e);
+  free(c->slot);
+  free(c);
+}
+
+size_t ewdls_cache_size(const ewdls_cache *c) { return c ? c->n : 0; }
+const char *ewdls_cache_solver(const ewdls_cache *c) { return c ? c->solver : ""; }
+
+static size_t find_slot(const ewdls_cache *c, const ewdls_cache_key *k) {
+  size_t m = c->nslot - 1, i = (size_t)key_hash(k) & m;
+  while (c->slot[i] && !key_eq(&c->e[c->slot[i] - 1].k, k)) i = (i + 1) & m;
+  return i;
+}
+
+int ewdls_cache_lookup(const ewdls_cache *c, const ewdls_cache_key *key, ewdls_cache_value *v) {
+  if (!c || !key) return 0;
+  size_t i = find_slot(c, key);
+  if (!c->slot[i]) return 0;
+  if (v) *v = c->e[c->slot[i] - 1].v;
+  return 1;
+}
+
+static int grow(ewdls_cache *c) {
+  size_t ns = c->nslot * 2;
+  size_t *s = calloc(ns, sizeof *s);
+  if (!s) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the mobility cache");
+  free(c->slot);
+  c->slot = s;
+  c->nslot = ns;
+  for (size_t j = 0; j < c->n; j++) c->slot[find_slot(c, &c->e[j].k)] = j + 1;
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_cache_insert(ewdls_cache *c, const ewdls_cache_key *key, const ewdls_cache_value *v) {
+  if (!c || !key || !v) return ewdls_status_set(EWDLS_EINVAL, "ewdls_cache_insert: NULL argument");
+  size_t i = find_slot(c, key);
+  if (c->slot[i]) {
+    if (memcmp(&c->e[c->slot[i] - 1].v, v, sizeof *v) == 0) return EWDLS_SUCCESS;
+    return ewdls_status_set(EWDLS_EFAILED,
+                            "mobility cache conflict at z1 = %.17g, z2 = %.17g, rho = %.17g, order %d: two different "
+                            "values for one configuration (non-deterministic solver or mixed solver versions)",
+                            key->z1, key->z2, key->rho, key->order);
+  }
+  if (c->n == c->cap) {
+    size_t cap = c->cap ? 2 * c->cap : 1024;
+    entry *e = realloc(c->e, cap * sizeof *e);
+    if (!e) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the mobility cache");
+    c->e = e;
+    c->cap = cap;
+  }
+  c->e[c->n].k = *key;
+  c->e[c->n].v = *v;
+  c->slot[i] = ++c->n;
+  if (2 * c->n > c->nslot) return grow(c); /* load factor <= 1/2 */
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_cache_load(ewdls_cache *c, const char *path) {
+  if (!c || !path) return ewdls_status_set(EWDLS_EINVAL, "ewdls_cache_load: NULL argument");
+  ewdls_db *db = NULL;
+  int s = ewdls_db_open(path, &db);
+  if (s) return s;
+  char *solver = NULL;
+  double *key = NULL, *mu = NULL;
+  size_t dk[EWDLS_DB_MAX_RANK], dm[EWDLS_DB_MAX_RANK];
+  int rk = 0, rm = 0;
+  if (!ewdls_db_has(db, "/cache/key") || !ewdls_db_has(db, "/cache/mu")) {
+    s = ewdls_status_set(EWDLS_EFORMAT, "%s is not a mobility cache (no /cache/key, /cache/mu)", path);
+    goto done;
+  }
+  if ((s = ewdls_db_get_attr_string(db, "/cache", "solver", &solver))) goto done;
+  if (strcmp(solver, c->solver) != 0) {
+    s = ewdls_status_set(EWDLS_EINVAL, "%s holds samples of solver '%s', not of '%s'", path, solver, c->solver);
+    goto done;
+  }
+  if ((s = ewdls_db_read(db, "/cache/key", &key, dk, &rk)) || (s = ewdls_db_read(db, "/cache/mu", &mu, dm, &rm)))
+    goto done;
+  if (rk != 2 || rm != 2 || dk[1] != NKEY || dm[1] != NVAL || dk[0] != dm[0]) {
+    s = ewdls_status_set(EWDLS_EFORMAT, "%s: /cache/key and /cache/mu have unexpected shapes", path);
+    goto done;
+  }
+  for (size_t i = 0; i < dk[0] && !s; i++) {
+    const double *k = key + i * NKEY, *m = mu + i * NVAL;
+    if (!(k[3] >= 1 && k[3] <= 1000 && k[3] == floor(k[3]))) {
+      s = ewdls_status_set(EWDLS_EFORMAT, "%s: entry %zu has order %g", path, i, k[3]);
+      break;
+    }
+    ewdls_cache_key kk = {k[0], k[1], k[2], (int)k[3]};
+    ewdls_cache_value v;
+    memcpy(v.mu11, m, 9 * sizeof(double));
+    memcpy(v.mu12, m + 9, 9 * sizeof(double));
+    s = ewdls_cache_insert(c, &kk, &v);
+  }
+done:
+  free(solver);
+  free(key);
+  free(mu);
+  ewdls_db_close(db);
+  return s;
+}
+
+int ewdls_cache_save(const ewdls_cache *c, const char *path, const char *program, const char *version,
+                     const char *commit) {
+  if (!c || !path) return ewdls_status_set(EWDLS_EINVAL, "ewdls_cache_save: NULL argument");
+  const size_t n = c->n;
+  if (n == 0) return EWDLS_SUCCESS;
+  entry *e = malloc(n * sizeof *e);
+  double *key = malloc(n * NKEY * sizeof *key), *mu = malloc(n * NVAL * sizeof *mu);
+  double *index = malloc(n * sizeof *index), kf[NKEY], vf[NVAL];
+  ewdls_db_writer *w = NULL;
+  int s = EWDLS_SUCCESS;
+  if (!e || !key || !mu || !index) {
+    s = ewdls_status_set(EWDLS_ENOMEM, "out of memory saving the mobility cache");
+    goto done;
+  }
+  memcpy(e, c->e, n * sizeof *e);
+  qsort(e, n, sizeof *e, key_cmp);
+  for (size_t i = 0; i < n; i++) {
+    double *k = key + i * NKEY, *m = mu + i * NVAL;
+    k[0] = e[i].k.z1, k[1] = e[i].k.z2, k[2] = e[i].k.rho, k[3] = e[i].k.order;
+    memcpy(m, e[i].v.mu11, 9 * sizeof(double));
+    memcpy(m + 9, e[i].v.mu12, 9 * sizeof(double));
+    index[i] = (double)i;
+  }
+  for (int i = 0; i < NKEY; i++) kf[i] = i;
+  for (int i = 0; i < NVAL; i++) vf[i] = i;
+  const size_t dk[2] = {n, NKEY}, dm[2] = {n, NVAL};
+  const char *ak[] = {"/cache/index", "/cache/key_field"}, *am[] = {"/cache/index", "/cache/value_field"};
+  if ((s = ewdls_db_writer_alloc(path, &w))) goto done;
+  if ((s = ewdls_db_writer_set_provenance(w, program, version, commit, "{\"content\": \"mobility cache\"}")) ||
+      (s = ewdls_db_writer_add_group(w, "/cache", "two-sphere-plus-wall mobility samples (ewdls_cache.h)")) ||
+      (s = ewdls_db_writer_set_attr_string(w, "/cache", "solver", c->solver)) ||
+      (s = ewdls_db_writer_put_axis(w, ak[0], n, index, "1", "entry number (entries sorted by key)")) ||
+      (s = ewdls_db_writer_put_axis(w, ak[1], NKEY, kf, "1", "0 z1, 1 z2, 2 rho (units a), 3 multipole order")) ||
+      (s = ewdls_db_writer_put_axis(w, am[1], NVAL, vf, "1", "0..8 mu11, 9..17 mu12, row-major (x, y, z)")) ||
+      (s = ewdls_db_writer_put(w, "/cache/key", 2, dk, ak, key, NULL, "a", "configuration and order of each sample")) ||
+      (s = ewdls_db_writer_put(w, "/cache/mu", 2, dm, am, mu, NULL, "mu0", "mu11 and mu12 of each sample")) ||
+      (s = ewdls_db_writer_commit(w)))
+    goto done;
+done:
+  ewdls_db_writer_free(w);
+  free(e);
+  free(key);
+  free(mu);
+  free(index);
+  return s;
+}

@@ -1,0 +1,65 @@
+/* ewdls_cache.h: the mobility-sample cache of the generator.
+ *
+ * Every two-sphere-plus-wall mobility the generator evaluates is a sample: the key is
+ * the configuration (z1, z2, rho in units of a, sphere 1 at (0, 0, z1), sphere 2 at
+ * (rho, 0, z2)) and the multipole order L; the value is mu11 and mu12 (units mu0,
+ * ewdls_pair_result).  A cache belongs to one solver (EWDLS_PAIR_SOLVER_ID of
+ * ewdls_pair.h: a change of the hydrodynamics changes the id, so stale samples are
+ * never reused).  Keys match bitwise: the generator's quadrature rules produce the
+ * same doubles on every run, so a rerun with unchanged hydrodynamics finds every
+ * sample and only redoes the integrals.
+ *
+ * Exact merging (shards): entries are kept sorted by key when saved, so the file
+ * written for a set of entries does not depend on the order in which they were
+ * inserted or on how the work was split; two entries with the same key must be
+ * bitwise identical (the solver is deterministic), otherwise merging fails with
+ * EWDLS_EFAILED, naming the configuration.
+ *
+ * File: an HDF5 database of docs/database.md's conventions (atomic write, checksums,
+ * provenance) with group /cache: attribute "solver", axes /cache/index (n),
+ * /cache/key_field (4: z1, z2, rho, order), /cache/value_field (18: mu11 then mu12,
+ * row-major), data /cache/key [n][4] and /cache/mu [n][18].
+ */
+#ifndef EWDLS_CACHE_H
+#define EWDLS_CACHE_H
+
+#include <stddef.h>
+
+#include "ewdls_status.h"
+
+typedef struct {
+  double z1, z2, rho; /* units a */
+  int order;          /* multipole order L */
+} ewdls_cache_key;
+
+typedef struct {
+  double mu11[3][3], mu12[3][3]; /* units mu0 */
+} ewdls_cache_value;
+
+typedef struct ewdls_cache ewdls_cache;
+
+/* An empty cache for the solver `solver_id` (copied).  NULL on failure. */
+ewdls_cache *ewdls_cache_alloc(const char *solver_id);
+void ewdls_cache_free(ewdls_cache *c);
+
+size_t ewdls_cache_size(const ewdls_cache *c);
+const char *ewdls_cache_solver(const ewdls_cache *c);
+
+/* 1 and *v filled if key is present, else 0.  Thread-safe against other lookups. */
+int ewdls_cache_lookup(const ewdls_cache *c, const ewdls_cache_key *key, ewdls_cache_value *v);
+
+/* Add an entry; an existing equal entry is a no-op, a different value for the same key
+ * EWDLS_EFAILED.  Not thread-safe: callers serialise inserts. */
+int ewdls_cache_insert(ewdls_cache *c, const ewdls_cache_key *key, const ewdls_cache_value *v);
+
+/* Merge the entries of the cache file `path` into c.  EWDLS_EIO if it does not exist
+ * or cannot be read, EWDLS_EFORMAT if it is not a cache file, EWDLS_EINVAL (message
+ * naming both ids) if it belongs to another solver, EWDLS_EFAILED on a conflict. */
+int ewdls_cache_load(ewdls_cache *c, const char *path);
+
+/* Write all entries, sorted by key, atomically to `path` with the provenance given
+ * (program, version, commit).  An empty cache writes nothing and succeeds. */
+int ewdls_cache_save(const ewdls_cache *c, const char *path, const char *program, const char *version,
+                     const char *commit);
+
+#endif
