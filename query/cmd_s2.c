@@ -1,6 +1,7 @@
 /* cmd_s2.c: `ewdls-query s2 --kd K --qperp QP --qpar LIST`: S1, S2_self, S2_dist
- * (THEORY.md §3).  Path (docs/query.md): computed directly by the structure module
- * (closed forms and a 1-D quadrature), not interpolated. */
+ * (THEORY.md §3).  Path (docs/query.md): S1, S2_self closed forms; S2_dist interpolated
+ * from the database's /h2 tables (src/gamma, the same numbers `gamma` and `h2` use), or,
+ * for a database without /h2, computed directly by the structure module (1-D quadrature). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -25,7 +26,10 @@ int query_cmd_s2(int argc, char **argv) {
     const int r = ewdls_cli_begin(argc, argv, PROG, opts, nopts, "ewdls-query s2 --kd K --qperp QP --qpar LIST [--errors] [--format FMT] [--db FILE]",
                          "Structure factor of hard spheres at a hard wall to first order in phi:\n"
                          "S_w = S1 + phi (S2_self + S2_dist) (THEORY.md §3; forward delta(Q_par)\n"
-                         "term dropped).  S1 = exp(-kd/2) carries the EWDLS normalisation.");
+                         "term dropped).  S1 = exp(-kd/2) carries the EWDLS normalisation.\n"
+                         "S2_dist is interpolated from the database's /h2 tables (no extrapolation\n"
+                         "outside the stored grid); a database without /h2 falls back to the direct\n"
+                         "quadrature (src/cluster/ewdls_structure.h).");
     if (r >= 0) return r;
   }
   double kd, qperp, *qpar = NULL;
@@ -33,6 +37,7 @@ int query_cmd_s2(int argc, char **argv) {
   ewdls_db *db = NULL;
   ewdls_cli_table *t = NULL;
   ewdls_structure_workspace *w = NULL;
+  ewdls_gamma_table *gt = NULL;
   if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
   const char *required[] = {"kd", "qperp", "qpar"};
   for (int i = 0; i < 3; i++)
@@ -56,8 +61,15 @@ int query_cmd_s2(int argc, char **argv) {
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
   const char *names[] = {"qpar", "S1", "S2_self", "S2_dist", "S1_err", "S2_self_err", "S2_dist_err"};
   t = ewdls_cli_table_alloc(errors ? 7 : 4, names);
-  w = ewdls_structure_workspace_alloc(EWDLS_STRUCTURE_WS_DEFAULT);
-  if (!t || !w) {
+  if (ewdls_db_has(db, "/h2")) {
+    if ((s = query_gamma_load(db, EWDLS_GAMMA_DIST, &gt))) goto fail;
+    if ((s = query_gamma_check(gt, 0, "--kd", &kd, 1)) || (s = query_gamma_check(gt, 1, "--qperp", &qperp, 1)) ||
+        (s = query_gamma_check(gt, 2, "--qpar", qpar, n)))
+      goto fail;
+  } else {
+    w = ewdls_structure_workspace_alloc(EWDLS_STRUCTURE_WS_DEFAULT);
+  }
+  if (!t || (!gt && !w)) {
     s = ewdls_status_set(EWDLS_ENOMEM, "out of memory");
     goto fail;
   }
@@ -66,7 +78,13 @@ int query_cmd_s2(int argc, char **argv) {
   if ((s = ewdls_structure_s2_self(kd, &self))) goto fail;
   for (size_t i = 0; i < n; i++) {
     ewdls_result dist;
-    if ((s = ewdls_structure_s2_dist(kd, qpar[i], qperp, w, &dist))) goto fail;
+    ewdls_gamma_dist d;
+    if (gt) {
+      if ((s = ewdls_gamma_eval_dist(gt, kd, qpar[i], qperp, &d))) goto fail;
+      dist = d.s2_dist;
+    } else if ((s = ewdls_structure_s2_dist(kd, qpar[i], qperp, w, &dist))) {
+      goto fail;
+    }
     double row[7] = {qpar[i], s1.val, self.val, dist.val, s1.err, self.err, dist.err};
     if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
   }
@@ -76,6 +94,7 @@ fail:
   rc = ewdls_cli_fail(PROG, s);
 done:
   ewdls_structure_workspace_free(w);
+  ewdls_gamma_table_free(gt);
   ewdls_cli_table_free(t);
   ewdls_db_close(db);
   free(qpar);

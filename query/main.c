@@ -11,6 +11,9 @@ int main(int argc, char **argv) {
       {"s2", "structure factor terms S1, S2_self, S2_dist along a Q_par scan", query_cmd_s2},
       {"dsb", "bulk short-time self-diffusion D_b^s/D0 (Abade 2011, Riest 2015 fits)", query_cmd_dsb},
       {"scene", "an experiment in laboratory units: kd, Q, D0, Gamma in 1/s, back-reflection", query_cmd_scene},
+      {"gamma", "first cumulant Gamma = Gamma1 + phi Gamma2 along a Q_par or Q_perp scan", query_cmd_gamma},
+      {"h2", "distinct parts H2_dist (par, perp, H_I, H_R) and S2_dist along a scan", query_cmd_h2},
+      {"isosbestic", "isosbestic points of S_w and H_w (distinct parts' zeros)", query_cmd_isosbestic},
       {"info", "database provenance and the list of stored quantities", query_cmd_info},
   };
   return ewdls_cli_dispatch(argc, argv, "ewdls-query",

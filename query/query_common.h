@@ -33,4 +33,52 @@ int query_cmd_info(int argc, char **argv);
 int query_cmd_dsb(int argc, char **argv);
 int query_cmd_scene(int argc, char **argv);
 
+/* ---- the gamma-module subcommands (gamma, h2, isosbestic; s2 uses /h2 too).  Their
+ * shared helpers live in query/cmd_gamma.c. */
+#include "ewdls_gamma.h"
+#include "ewdls_plot.h"
+
+/* Load the tables of src/gamma; failures name --db. */
+int query_gamma_load(const ewdls_db *db, unsigned what, ewdls_gamma_table **t);
+
+/* v[0..n) within the stored axis `axis` of ewdls_gamma_axis (-1 /g2 kd, 0 /h2 kd,
+ * 1 qperp, 2 qpar), else EWDLS_ERANGE naming option opt and the grid. */
+int query_gamma_check(const ewdls_gamma_table *t, int axis, const char *opt, const double *v, size_t n);
+
+/* --kd K --qperp QP|LIST --qpar LIST|QP: a Q_par scan, or a Q_perp scan if --qperp is
+ * the list (at most one of them may have several values). */
+#define QUERY_OPTS_SCAN                                                                                      \
+  {"kd", 1, "K", "kappa d (within the /h2 grid)", NULL},                                                     \
+      {"qperp", 1, "QP|LIST", "Q_perp d (a list for a Q_perp scan)", NULL},                                  \
+      {"qpar", 1, "LIST|QP", "Q_par d values: a,b,c or start:stop:step (one value for a Q_perp scan)", NULL}
+typedef struct {
+  double kd;
+  double *qpar, *qperp;
+  size_t nqpar, nqperp;
+  int scan_qperp;
+} query_scan;
+int query_scan_options(const ewdls_cli_option *opts, size_t nopts, query_scan *sc);
+int query_scan_check(const ewdls_gamma_table *t, const query_scan *sc); /* kd, qperp, qpar in /h2 */
+void query_scan_free(query_scan *sc);
+
+/* --phi LIST in [0, 0.5); query_phi_warn prints the one-line warning above 0.25. */
+int query_phi_list(const char *text, double **phi, size_t *n, double *phi_max);
+void query_phi_warn(const char *prog, double phi_max);
+
+/* A table with key columns, result columns and (errors) their _err columns;
+ * rows from ewdls_result values. */
+#define QUERY_MAX_COLS 64
+ewdls_cli_table *query_result_table(size_t nkeys, const char *const *keys, size_t nres, const char *const *res,
+                                    int errors);
+int query_result_row(ewdls_cli_table *t, size_t nkeys, const double *keys, size_t nres, const ewdls_result *r,
+                     int errors);
+
+/* --plot FILE: check the extension (.svg, .png) up front; write naming --plot. */
+int query_plot_option(const char *path);
+int query_plot_write(const char *path, const ewdls_plot_spec *spec);
+
+int query_cmd_gamma(int argc, char **argv);
+int query_cmd_h2(int argc, char **argv);
+int query_cmd_isosbestic(int argc, char **argv);
+
 #endif

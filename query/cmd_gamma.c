@@ -1,0 +1,300 @@
+/* cmd_gamma.c: `ewdls-query gamma`: Gamma = Gamma1 + phi Gamma2 along a Q_par or Q_perp
+ * scan (THEORY.md §2-3; src/gamma, docs/derivations/gamma.md), and the helpers the
+ * gamma-module subcommands (gamma, h2, isosbestic, s2) share.
+ * Path (docs/query.md): G1 direct, G2 interpolated from /g2, the distinct parts
+ * interpolated from /h2 (ewdls_gamma.h says why). */
+#define _POSIX_C_SOURCE 200809L /* strdup, strcasecmp */
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "ewdls_gamma.h"
+#include "ewdls_plot.h"
+#include "query_common.h"
+
+/* Under LeakSanitizer (the CI's sanitizer run): fontconfig, which cairo loads for the
+ * text of PNG pictures (--plot FILE.png), keeps its cache for the life of the process;
+ * not our allocation (tests/test_plot.c has the same suppression).  One definition per
+ * program: this is the one of ewdls-query. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
+
+static const char PROG[] = "ewdls-query gamma";
+
+/* ---------------------------------------------------------------- shared helpers */
+
+/* A failure of the library, re-worded to name the option the user can act on. */
+static int name_option(int s, const char *opt) {
+  if (!s) return EWDLS_SUCCESS;
+  char msg[600];
+  snprintf(msg, sizeof msg, "%s", ewdls_status_message());
+  return ewdls_status_set(s, "%s: %s", opt, msg);
+}
+
+int query_gamma_load(const ewdls_db *db, unsigned what, ewdls_gamma_table **t) {
+  return name_option(ewdls_gamma_table_load(db, what, t), "--db");
+}
+
+/* The same slack as the interpolation module (docs/interpolation.md §1: 1e-12 of the
+ * axis span absorbs rounding of stored nodes and of start:stop:step lists). */
+#define RANGE_SLACK 1e-12
+
+int query_gamma_check(const ewdls_gamma_table *t, int axis, const char *opt, const double *v, size_t n) {
+  static const char *const where[] = {"/g2/kd", "/h2/kd", "/h2/qperp", "/h2/qpar"};
+  double lo, hi;
+  size_t nn;
+  int s = ewdls_gamma_axis(t, axis, &lo, &hi, &nn);
+  if (s) return s;
+  const double slack = RANGE_SLACK * (hi > lo ? hi - lo : fabs(lo));
+  for (size_t i = 0; i < n; i++)
+    if (!(v[i] >= lo - slack && v[i] <= hi + slack)) {
+      if (nn == 1)
+        return ewdls_status_set(EWDLS_ERANGE, "%s: %g is not the single stored value %g of %s (no extrapolation)", opt,
+                                v[i], lo, where[axis + 1]);
+      return ewdls_status_set(EWDLS_ERANGE, "%s: %g is outside the stored grid [%g, %g] of %s (no extrapolation)", opt,
+                              v[i], lo, hi, where[axis + 1]);
+    }
+  return EWDLS_SUCCESS;
+}
+
+int query_scan_options(const ewdls_cli_option *opts, size_t nopts, query_scan *sc) {
+  memset(sc, 0, sizeof *sc);
+  int s;
+  const char *kd = ewdls_cli_value(opts, nopts, "kd"), *qpar = ewdls_cli_value(opts, nopts, "qpar"),
+             *qperp = ewdls_cli_value(opts, nopts, "qperp");
+  if (!kd) return ewdls_status_set(EWDLS_EINVAL, "--kd: required");
+  if ((s = ewdls_cli_parse_double("--kd", kd, &sc->kd))) return s;
+  if (!(sc->kd > 0)) return ewdls_status_set(EWDLS_EINVAL, "--kd: %g must be positive", sc->kd);
+  if (!qperp) return ewdls_status_set(EWDLS_EINVAL, "--qperp: required");
+  if (!qpar) return ewdls_status_set(EWDLS_EINVAL, "--qpar: required");
+  /* Lists of any sign for Q_perp (the tables are even/odd in it): parse with no lower bound. */
+  if ((s = ewdls_cli_parse_list("--qperp", qperp, -INFINITY, &sc->qperp, &sc->nqperp))) return s;
+  if ((s = ewdls_cli_parse_list("--qpar", qpar, 0.0, &sc->qpar, &sc->nqpar))) return s;
+  if (sc->nqpar > 1 && sc->nqperp > 1)
+    return ewdls_status_set(EWDLS_EINVAL, "--qperp: a list is allowed for only one of --qpar, --qperp");
+  sc->scan_qperp = sc->nqperp > 1;
+  return EWDLS_SUCCESS;
+}
+
+void query_scan_free(query_scan *sc) {
+  free(sc->qpar);
+  free(sc->qperp);
+  memset(sc, 0, sizeof *sc);
+}
+
+int query_scan_check(const ewdls_gamma_table *t, const query_scan *sc) {
+  int s = query_gamma_check(t, 0, "--kd", &sc->kd, 1);
+  if (!s) s = query_gamma_check(t, 1, "--qperp", sc->qperp, sc->nqperp);
+  if (!s) s = query_gamma_check(t, 2, "--qpar", sc->qpar, sc->nqpar);
+  return s;
+}
+
+/* Above this phi the first-order virial approximation of Gamma is known to fail
+ * (Liu et al., Soft Matter 11, 7316 (2015): virial vs simulations and experiment);
+ * below 0.5 the answer is still given. */
+#define PHI_WARN 0.25
+#define PHI_MAX 0.5
+
+int query_phi_list(const char *text, double **phi, size_t *n, double *phi_max) {
+  if (!text) return ewdls_status_set(EWDLS_EINVAL, "--phi: required");
+  int s = ewdls_cli_parse_list("--phi", text, 0.0, phi, n);
+  if (s) return s;
+  *phi_max = 0;
+  for (size_t i = 0; i < *n; i++) {
+    if (!((*phi)[i] < PHI_MAX))
+      return ewdls_status_set(EWDLS_EINVAL, "--phi: %g outside [0, %g) (first-order virial expansion)", (*phi)[i],
+                              PHI_MAX);
+    *phi_max = fmax(*phi_max, (*phi)[i]);
+  }
+  return EWDLS_SUCCESS;
+}
+
+void query_phi_warn(const char *prog, double phi_max) {
+  if (phi_max > PHI_WARN)
+    fprintf(stderr, "%s: warning: --phi: %g above %g, where the virial approximation is known to fail (Liu et al. 2015)\n",
+            prog, phi_max, PHI_WARN);
+}
+
+ewdls_cli_table *query_result_table(size_t nkeys, const char *const *keys, size_t nres, const char *const *res,
+                                    int errors) {
+  const size_t nc = nkeys + nres * (errors ? 2 : 1);
+  char **names = calloc(nc, sizeof *names);
+  ewdls_cli_table *t = NULL;
+  int ok = names != NULL;
+  for (size_t i = 0; ok && i < nkeys; i++) ok = (names[i] = strdup(keys[i])) != NULL;
+  for (size_t i = 0; ok && i < nres; i++) {
+    ok = (names[nkeys + i] = strdup(res[i])) != NULL;
+    if (ok && errors) {
+      const size_t len = strlen(res[i]) + 5;
+      ok = (names[nkeys + nres + i] = malloc(len)) != NULL;
+      if (ok) snprintf(names[nkeys + nres + i], len, "%s_err", res[i]);
+    }
+  }
+  if (ok) t = ewdls_cli_table_alloc(nc, (const char *const *)names);
+  for (size_t i = 0; names && i < nc; i++) free(names[i]);
+  free(names);
+  if (!t) ewdls_status_set(EWDLS_ENOMEM, "out of memory");
+  return t;
+}
+
+int query_result_row(ewdls_cli_table *t, size_t nkeys, const double *keys, size_t nres, const ewdls_result *r,
+                     int errors) {
+  double row[QUERY_MAX_COLS];
+  if (nkeys + 2 * nres > QUERY_MAX_COLS) return ewdls_status_set(EWDLS_EINVAL, "too many columns");
+  for (size_t i = 0; i < nkeys; i++) row[i] = keys[i];
+  for (size_t i = 0; i < nres; i++) {
+    row[nkeys + i] = r[i].val;
+    if (errors) row[nkeys + nres + i] = r[i].err;
+  }
+  return ewdls_cli_table_add_row(t, row);
+}
+
+int query_plot_option(const char *path) {
+  if (!path) return EWDLS_SUCCESS;
+  const char *dot = strrchr(path, '.');
+  if (!*path || !dot || (strcasecmp(dot, ".svg") != 0 && strcasecmp(dot, ".png") != 0)) {
+    char shown[128];
+    ewdls_cli_printable(path, shown, sizeof shown);
+    return ewdls_status_set(EWDLS_EINVAL, "--plot: '%s' must end in .svg or .png", shown);
+  }
+  return EWDLS_SUCCESS;
+}
+
+int query_plot_write(const char *path, const ewdls_plot_spec *spec) {
+  return name_option(ewdls_plot_write(path, spec), "--plot");
+}
+
+/* ---------------------------------------------------------------- gamma */
+
+/* Result columns: always, with --sw, with --h. */
+static const char *const BASE[] = {"Gamma1", "Gamma2", "Gamma"};
+static const char *const SW[] = {"S1", "S2_self", "S2_dist", "Sw"};
+static const char *const HS[] = {"H1_par", "H1_perp", "H2self_par", "H2self_perp", "H_par", "H_perp", "H_I", "H_R"};
+#define NBASE 3
+#define NSW 4
+#define NHS 8
+
+static int plot_gamma(const char *path, const query_scan *sc, const double *phi, size_t nphi, const double *gam) {
+  const size_t n = sc->scan_qperp ? sc->nqperp : sc->nqpar;
+  const double *q = sc->scan_qperp ? sc->qperp : sc->qpar;
+  if (nphi > EWDLS_PLOT_MAX_SERIES)
+    return ewdls_status_set(EWDLS_EINVAL, "--plot: at most %d phi values in one picture", EWDLS_PLOT_MAX_SERIES);
+  double *x = malloc(n * sizeof *x);
+  char (*label)[48] = malloc(nphi * sizeof *label);
+  ewdls_plot_series series[EWDLS_PLOT_MAX_SERIES];
+  if (!x || !label) {
+    free(x), free(label);
+    return ewdls_status_set(EWDLS_ENOMEM, "out of memory");
+  }
+  for (size_t i = 0; i < n; i++) x[i] = q[i] * q[i];
+  for (size_t p = 0; p < nphi; p++) {
+    snprintf(label[p], sizeof label[p], "φ = %g", phi[p]);
+    series[p] = (ewdls_plot_series){label[p], n, x, gam + p * n, EWDLS_PLOT_LINE | EWDLS_PLOT_MARKERS};
+  }
+  char title[128];
+  if (sc->scan_qperp)
+    snprintf(title, sizeof title, "Γ = Γ⁽¹⁾ + φΓ⁽²⁾ at κd = %g, Q∥d = %g", sc->kd, sc->qpar[0]);
+  else
+    snprintf(title, sizeof title, "Γ = Γ⁽¹⁾ + φΓ⁽²⁾ at κd = %g, Q⊥d = %g", sc->kd, sc->qperp[0]);
+  const ewdls_plot_spec spec = {.title = title,
+                                .xlabel = sc->scan_qperp ? "(Q⊥d)² (1)" : "(Q∥d)² (1)",
+                                .ylabel = "Γ d²/D₀ (1)",
+                                .nseries = nphi,
+                                .series = series};
+  int s = query_plot_write(path, &spec);
+  free(x);
+  free(label);
+  return s;
+}
+
+int query_cmd_gamma(int argc, char **argv) {
+  ewdls_cli_option opts[] = {
+      QUERY_OPTS_SCAN,
+      {"phi", 1, "LIST", "volume fractions, 0 <= phi < 0.5 (warning above 0.25)", NULL},
+      {"sw", 0, "", "add S1, S2_self, S2_dist and Sw = S1 + phi S2", NULL},
+      {"h", 0, "", "add H1, H2_self (par, perp) and the distinct H_par, H_perp, H_I, H_R (mu0)", NULL},
+      {"plot", 1, "FILE", "also draw Gamma vs Q^2 (one curve per phi) into FILE.svg or FILE.png", NULL},
+      EWDLS_CLI_OPT_ERRORS,
+      EWDLS_CLI_OPT_FORMAT,
+      QUERY_OPT_DB,
+  };
+  const size_t nopts = sizeof opts / sizeof *opts;
+  int s, errors, rc = 0;
+  ewdls_format fmt;
+  {
+    const int r = ewdls_cli_begin(
+        argc, argv, PROG, opts, nopts,
+        "ewdls-query gamma --kd K --qperp QP --qpar LIST --phi LIST [--sw] [--h] [--plot FILE] [--errors]\n"
+        "                         [--format FMT] [--db FILE]   (or --qpar QP --qperp LIST: a Q_perp scan)",
+        "First cumulant of EWDLS near a hard wall to first order in phi, in D0/d^2:\n"
+        "Gamma = Gamma1 + phi Gamma2 (THEORY.md §2-3, docs/derivations/gamma.md),\n"
+        "Gamma1 = Q_par^2 G1_par + (kd^2/4 + Q_perp^2) G1_perp,\n"
+        "Gamma2 = sum_c w_c [G2_c + (H2dist_c - G1_c S2_dist)/S1] + [-(kd/2) Q_par H_I + Q_par Q_perp H_R]/S1.\n"
+        "G1 computed directly, G2 from /g2, the distinct parts from /h2 (no extrapolation\n"
+        "outside the stored grid).  Errors (--errors): stored + interpolation estimates;\n"
+        "the omitted O(phi^2) is not included.  Several phi values add a phi column.");
+    if (r >= 0) return r;
+  }
+  query_scan sc = {0};
+  double *phi = NULL, *gam = NULL, phi_max = 0;
+  size_t nphi = 0;
+  ewdls_db *db = NULL;
+  ewdls_gamma_table *gt = NULL;
+  ewdls_cli_table *t = NULL;
+  const char *plot = ewdls_cli_value(opts, nopts, "plot");
+  const int sw = ewdls_cli_value(opts, nopts, "sw") != NULL, hs = ewdls_cli_value(opts, nopts, "h") != NULL;
+  if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
+  if ((s = query_scan_options(opts, nopts, &sc))) goto fail;
+  if ((s = query_phi_list(ewdls_cli_value(opts, nopts, "phi"), &phi, &nphi, &phi_max))) goto fail;
+  if ((s = query_plot_option(plot))) goto fail;
+  if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
+  if ((s = query_gamma_load(db, EWDLS_GAMMA_ALL, &gt))) goto fail;
+  if ((s = query_scan_check(gt, &sc))) goto fail;
+  if ((s = query_gamma_check(gt, -1, "--kd", &sc.kd, 1))) goto fail;
+  const char *names[NBASE + NSW + NHS];
+  size_t nres = 0;
+  for (int i = 0; i < NBASE; i++) names[nres++] = BASE[i];
+  for (int i = 0; sw && i < NSW; i++) names[nres++] = SW[i];
+  for (int i = 0; hs && i < NHS; i++) names[nres++] = HS[i];
+  static const char *const keys[] = {"phi", "qpar", "qperp"};
+  const size_t nkeys = nphi > 1 ? 3 : 2;
+  const size_t npts = sc.scan_qperp ? sc.nqperp : sc.nqpar;
+  if (!(t = query_result_table(nkeys, nphi > 1 ? keys : keys + 1, nres, names, errors)) ||
+      !(gam = malloc(nphi * npts * sizeof *gam))) {
+    s = ewdls_status_set(EWDLS_ENOMEM, "out of memory");
+    goto fail;
+  }
+  for (size_t p = 0; p < nphi; p++)
+    for (size_t i = 0; i < npts; i++) {
+      const double qpar = sc.qpar[sc.scan_qperp ? 0 : i], qperp = sc.qperp[sc.scan_qperp ? i : 0];
+      ewdls_gamma_parts o;
+      if ((s = ewdls_gamma_eval(gt, sc.kd, qpar, qperp, phi[p], &o))) goto fail;
+      gam[p * npts + i] = o.gamma.val;
+      ewdls_result r[NBASE + NSW + NHS];
+      size_t k = 0;
+      r[k++] = o.gamma1, r[k++] = o.gamma2, r[k++] = o.gamma;
+      if (sw) r[k++] = o.self.s1, r[k++] = o.self.s2_self, r[k++] = o.dist.s2_dist, r[k++] = o.sw;
+      if (hs) {
+        r[k++] = o.self.h1_par, r[k++] = o.self.h1_perp, r[k++] = o.self.h2self_par, r[k++] = o.self.h2self_perp;
+        r[k++] = o.dist.h_par, r[k++] = o.dist.h_perp, r[k++] = o.dist.h_i, r[k++] = o.dist.h_r;
+      }
+      const double kv[3] = {phi[p], qpar, qperp};
+      if ((s = query_result_row(t, nkeys, nphi > 1 ? kv : kv + 1, k, r, errors))) goto fail;
+    }
+  if (plot && (s = plot_gamma(plot, &sc, phi, nphi, gam))) goto fail;
+  query_phi_warn(PROG, phi_max);
+  if ((s = ewdls_cli_table_print(t, stdout, fmt))) goto fail;
+  goto done;
+fail:
+  rc = ewdls_cli_fail(PROG, s);
+done:
+  ewdls_cli_table_free(t);
+  ewdls_gamma_table_free(gt);
+  ewdls_db_close(db);
+  query_scan_free(&sc);
+  free(phi);
+  free(gam);
+  return rc;
+}

@@ -1,0 +1,207 @@
+/* cmd_isosbestic.c: `ewdls-query isosbestic --kd K --qperp QP` (Q_par scan) or
+ * `--kd K --qpar QP` (Q_perp scan): the isosbestic points of S_w and of the components
+ * of H_w (THEORY.md §5): where, normalised by its self (Q -> infinity) value, each
+ * crosses 1, i.e. (first order in phi) where its distinct part vanishes, right of the
+ * first structure peak.  Found on the /h2 interpolants by ewdls_gamma_isosbestic
+ * (bracketing + Brent; docs/derivations/gamma.md §4). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "query_common.h"
+
+static const char PROG[] = "ewdls-query isosbestic";
+
+/* Plot samples per stored grid cell of the scanned axis: the curves are cubic splines
+ * in each cell, 4 points per cell draw them smoothly at screen resolution. */
+#define PLOT_SUB 4
+
+typedef struct {
+  ewdls_gamma_crossing c[EWDLS_GAMMA_NQ];
+} crossings;
+
+static void print_value(FILE *f, double v, ewdls_format fmt, int width) {
+  if (fmt == EWDLS_FORMAT_TABLE) {
+    if (isfinite(v)) fprintf(f, " %*.10g", width, v);
+    else fprintf(f, " %*s", width, "-");
+  } else if (isfinite(v)) {
+    fprintf(f, "%.12g", v);
+  } else if (fmt == EWDLS_FORMAT_JSON) {
+    fputs("null", f);
+  }
+}
+
+/* One row per quantity: quantity, scan coordinate, its error, the peak it lies right of,
+ * and a note where no crossing was found (values empty / null / '-'). */
+static int print_crossings(FILE *f, const crossings *x, const char *coord, ewdls_format fmt) {
+  const char *cols[] = {"quantity", coord, "err", "peak", "note"};
+  if (fmt == EWDLS_FORMAT_CSV) fprintf(f, "%s,%s,%s,%s,%s\n", cols[0], cols[1], cols[2], cols[3], cols[4]);
+  if (fmt == EWDLS_FORMAT_TABLE) fprintf(f, "%-8s %17s %17s %17s  %s\n", cols[0], cols[1], cols[2], cols[3], cols[4]);
+  if (fmt == EWDLS_FORMAT_JSON) fputc('[', f);
+  for (int q = 0; q < EWDLS_GAMMA_NQ; q++) {
+    const ewdls_gamma_crossing *c = &x->c[q];
+    const double v[3] = {c->found ? c->x.val : NAN, c->found ? c->x.err : NAN, c->peak};
+    const char *note = c->found ? "" : c->note;
+    if (fmt == EWDLS_FORMAT_JSON) fprintf(f, "%s\n  {\"%s\": \"%s\"", q ? "," : "", cols[0], ewdls_gamma_quantity_name(q));
+    else fprintf(f, fmt == EWDLS_FORMAT_TABLE ? "%-8s" : "%s", ewdls_gamma_quantity_name(q));
+    for (int k = 0; k < 3; k++) {
+      if (fmt == EWDLS_FORMAT_JSON) fprintf(f, ", \"%s\": ", cols[k + 1]);
+      else if (fmt == EWDLS_FORMAT_CSV) fputc(',', f);
+      print_value(f, v[k], fmt, 17);
+    }
+    if (fmt == EWDLS_FORMAT_JSON) fprintf(f, ", \"%s\": \"%s\"}", cols[4], note);
+    else fprintf(f, fmt == EWDLS_FORMAT_CSV ? ",%s\n" : "  %s\n", note);
+  }
+  if (fmt == EWDLS_FORMAT_JSON) fputs("\n]\n", f);
+  return ferror(f) ? ewdls_status_set(EWDLS_EIO, "writing the output failed") : EWDLS_SUCCESS;
+}
+
+/* S_w/S_self and H_c/H_c,self at phi (first order; docs/derivations/gamma.md §4):
+ *   S_w/S_self = 1 + phi (S2_dist/S1) / (1 + phi S2_self/S1),
+ *   H_c/H_c,self = 1 + phi (H2dist_c/S1) / (G1_c + phi H2self_c/S1). */
+static int plot_normalised(const char *path, const ewdls_gamma_table *gt, double kd, ewdls_gamma_scan scan,
+                           double fixed, double phi, const crossings *x) {
+  ewdls_gamma_self g;
+  int s = ewdls_gamma_eval_self(gt, kd, &g);
+  if (s) return s;
+  double lo, hi;
+  size_t n;
+  if ((s = ewdls_gamma_axis(gt, scan == EWDLS_GAMMA_SCAN_QPERP ? 1 : 2, &lo, &hi, &n))) return s;
+  if (scan == EWDLS_GAMMA_SCAN_QPERP && lo < 0) lo = 0, n = (n + 1) / 2; /* symmetric axis: Q_perp >= 0 */
+  const size_t m = n > 1 ? (n - 1) * PLOT_SUB + 1 : 1;
+  double *xs = malloc(m * sizeof *xs), *ys = malloc(3 * m * sizeof *ys);
+  if (!xs || !ys) {
+    free(xs), free(ys);
+    return ewdls_status_set(EWDLS_ENOMEM, "out of memory");
+  }
+  const double s1 = g.s1.val;
+  const double self[3] = {1 + phi * g.s2_self.val / s1, g.g1_par.val + phi * g.h2self_par.val / s1,
+                          g.g1_perp.val + phi * g.h2self_perp.val / s1};
+  const ewdls_gamma_quantity qs[3] = {EWDLS_GAMMA_Q_S, EWDLS_GAMMA_Q_H_PAR, EWDLS_GAMMA_Q_H_PERP};
+  for (size_t i = 0; i < m && !s; i++) {
+    xs[i] = m > 1 ? lo + (hi - lo) * (double)i / (double)(m - 1) : lo;
+    for (int c = 0; c < 3 && !s; c++) {
+      double d;
+      const double qpar = scan == EWDLS_GAMMA_SCAN_QPERP ? fixed : xs[i], qperp = scan == EWDLS_GAMMA_SCAN_QPERP ? xs[i] : fixed;
+      s = ewdls_gamma_dist_scaled(gt, qs[c], kd, qpar, qperp, &d);
+      ys[c * m + i] = 1 + phi * d / self[c];
+    }
+  }
+  const char *sym = scan == EWDLS_GAMMA_SCAN_QPERP ? "Q⊥d" : "Q∥d";
+  char title[128], mlabel[3][64];
+  ewdls_plot_marker marks[3];
+  size_t nm = 0;
+  static const char *const legend[3] = {"S_w/S_w,self", "H∥/H∥,self", "H⊥/H⊥,self"};
+  static const char *const shortname[3] = {"S_w", "H∥", "H⊥"}; /* the legend box is narrow */
+  for (int c = 0; c < 3; c++)
+    if (x->c[qs[c]].found) {
+      snprintf(mlabel[nm], sizeof mlabel[nm], "isosb. %s: %s %.4f", shortname[c], sym, x->c[qs[c]].x.val);
+      marks[nm] = (ewdls_plot_marker){x->c[qs[c]].x.val, mlabel[nm]};
+      nm++;
+    }
+  snprintf(title, sizeof title, "κd = %g, %s = %g, φ = %g (first order in φ)", kd,
+           scan == EWDLS_GAMMA_SCAN_QPERP ? "Q∥d" : "Q⊥d", fixed, phi);
+  const ewdls_plot_series series[3] = {{legend[0], m, xs, ys, EWDLS_PLOT_LINE},
+                                       {legend[1], m, xs, ys + m, EWDLS_PLOT_LINE},
+                                       {legend[2], m, xs, ys + 2 * m, EWDLS_PLOT_LINE}};
+  const ewdls_plot_spec spec = {.title = title,
+                                .xlabel = scan == EWDLS_GAMMA_SCAN_QPERP ? "Q⊥d (1)" : "Q∥d (1)",
+                                .ylabel = "normalised by the self part (1)",
+                                .nseries = 3,
+                                .series = series,
+                                .nmarkers = nm,
+                                .markers = marks,
+                                .has_hline = 1,
+                                .hline = 1.0};
+  if (!s) s = query_plot_write(path, &spec);
+  free(xs);
+  free(ys);
+  return s;
+}
+
+int query_cmd_isosbestic(int argc, char **argv) {
+  ewdls_cli_option opts[] = {
+      {"kd", 1, "K", "kappa d (within the /h2 grid)", NULL},
+      {"qperp", 1, "QP", "Q_perp d: scan Q_par", NULL},
+      {"qpar", 1, "QP", "Q_par d: scan Q_perp (give one of --qperp, --qpar)", NULL},
+      {"plot", 1, "FILE", "draw S_w and H_par, H_perp normalised by their self parts, with the points marked", NULL},
+      {"phi", 1, "PHI", "volume fraction of the --plot curves (0 <= phi < 0.5; the points do not depend on it)",
+       NULL},
+      EWDLS_CLI_OPT_FORMAT,
+      QUERY_OPT_DB,
+  };
+  const size_t nopts = sizeof opts / sizeof *opts;
+  int s, rc = 0, dummy;
+  ewdls_format fmt;
+  {
+    const int r = ewdls_cli_begin(
+        argc, argv, PROG, opts, nopts,
+        "ewdls-query isosbestic --kd K (--qperp QP | --qpar QP) [--plot FILE --phi PHI] [--format FMT] [--db FILE]",
+        "Isosbestic points (THEORY.md §5): where S_w and the components of H_w, normalised\n"
+        "by their self (Q -> infinity) values, cross 1, i.e. to first order in phi where\n"
+        "the distinct part (S2_dist, H2dist_par, H2dist_perp) vanishes: the first zero\n"
+        "right of its first structure peak (first local maximum > 0), along a Q_par scan\n"
+        "(--qperp given) or a Q_perp scan (--qpar given) over the stored /h2 grid.  H_I and\n"
+        "H_R have no self part: their first zero right of the first maximum of |H|.\n"
+        "Every quantity is listed; where no crossing lies in the grid the value is empty\n"
+        "(csv), null (json) or '-' (table) and the note says why.  err: interpolation and\n"
+        "stored errors divided by the slope, plus the root tolerance.");
+    if (r >= 0) return r;
+  }
+  double kd, fixed, phi = 0, phi_max = 0;
+  double *phis = NULL;
+  size_t nphi = 0;
+  ewdls_db *db = NULL;
+  ewdls_gamma_table *gt = NULL;
+  const char *qpar = ewdls_cli_value(opts, nopts, "qpar"), *qperp = ewdls_cli_value(opts, nopts, "qperp");
+  const char *plot = ewdls_cli_value(opts, nopts, "plot"), *phi_text = ewdls_cli_value(opts, nopts, "phi");
+  if ((s = query_output_options(opts, nopts, &fmt, &dummy))) goto fail;
+  if (!ewdls_cli_value(opts, nopts, "kd")) {
+    s = ewdls_status_set(EWDLS_EINVAL, "--kd: required");
+    goto fail;
+  }
+  if ((s = ewdls_cli_parse_double("--kd", ewdls_cli_value(opts, nopts, "kd"), &kd))) goto fail;
+  if (!(kd > 0)) {
+    s = ewdls_status_set(EWDLS_EINVAL, "--kd: %g must be positive", kd);
+    goto fail;
+  }
+  if (!qpar == !qperp) {
+    s = ewdls_status_set(EWDLS_EINVAL, "--qperp: give exactly one of --qperp (Q_par scan) and --qpar (Q_perp scan)");
+    goto fail;
+  }
+  const ewdls_gamma_scan scan = qperp ? EWDLS_GAMMA_SCAN_QPAR : EWDLS_GAMMA_SCAN_QPERP;
+  const char *fopt = qperp ? "--qperp" : "--qpar";
+  if ((s = ewdls_cli_parse_double(fopt, qperp ? qperp : qpar, &fixed))) goto fail;
+  if ((s = query_plot_option(plot))) goto fail;
+  if (plot && !phi_text) {
+    s = ewdls_status_set(EWDLS_EINVAL, "--phi: required with --plot (the curves depend on phi, the points do not)");
+    goto fail;
+  }
+  if (phi_text) {
+    if ((s = query_phi_list(phi_text, &phis, &nphi, &phi_max))) goto fail;
+    if (nphi != 1) {
+      s = ewdls_status_set(EWDLS_EINVAL, "--phi: one value");
+      goto fail;
+    }
+    phi = phis[0];
+  }
+  if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
+  if ((s = query_gamma_load(db, plot ? EWDLS_GAMMA_ALL : EWDLS_GAMMA_DIST, &gt))) goto fail;
+  if ((s = query_gamma_check(gt, 0, "--kd", &kd, 1))) goto fail;
+  if ((s = query_gamma_check(gt, qperp ? 1 : 2, fopt, &fixed, 1))) goto fail;
+  if (plot && (s = query_gamma_check(gt, -1, "--kd", &kd, 1))) goto fail;
+  crossings x;
+  for (int q = 0; q < EWDLS_GAMMA_NQ; q++)
+    if ((s = ewdls_gamma_isosbestic(gt, kd, scan, fixed, q, &x.c[q]))) goto fail;
+  if (plot && (s = plot_normalised(plot, gt, kd, scan, fixed, phi, &x))) goto fail;
+  query_phi_warn(PROG, phi_max);
+  if ((s = print_crossings(stdout, &x, qperp ? "qpar" : "qperp", fmt))) goto fail;
+  goto done;
+fail:
+  rc = ewdls_cli_fail(PROG, s);
+done:
+  ewdls_gamma_table_free(gt);
+  ewdls_db_close(db);
+  free(phis);
+  return rc;
+}
