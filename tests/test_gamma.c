@@ -23,7 +23,7 @@
  *   - refusals outside the grid (EWDLS_ERANGE, message with quantity, axis and range),
  *     phi outside [0, 0.5), missing /h2, a table loaded without the part asked for.
  *
- * `test_gamma --write-fixture PATH [--slice KD] [--synthetic]` only writes a fixture
+ * `test_gamma --write-fixture PATH [--slice KD] [--synthetic] [--full]` only writes a fixture
  * (used by tests/cli/gamma.sh and friends).
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
@@ -33,6 +33,7 @@
 #include "ewdls_experiment.h"
 #include "ewdls_g2.h"
 #include "ewdls_gamma.h"
+#include "ewdls_interp.h"
 #include "ewdls_structure.h"
 #include "ewdls_test.h"
 
@@ -46,10 +47,13 @@ static const char SHIPPED[] = EWDLS_SOURCE_DIR "/tables/ewdls.h5";
 
 /* Fixture /h2 grid: kd 10 per decade over 0.5 .. 5 (the generator's density, 21 over
  * 0.1 .. 10), Q_perp d 0 .. 8 step 0.2 and Q_par d 0.2 .. 12 step 0.1 (the generator's
- * steps, docs/database.md), smaller ranges to keep the fixture cheap (~0.3 s). */
-#define FIX_NKD 11
-#define FIX_NQP 41
-#define FIX_NQ 119
+ * steps, docs/database.md), smaller ranges to keep the fixture cheap (~0.3 s).
+ * --full: the generator's grid itself (21 x 51 x 199, ~1.5 s), for timings and docs. */
+typedef struct {
+  size_t nkd, nqp, nq;
+  double kd0, qpmax, qmax; /* kd from kd0 in steps of 10^0.1; qperp 0 .. qpmax; qpar 0.2 .. qmax */
+} fixture_grid;
+static const fixture_grid SMALL = {11, 41, 119, 0.5, 8.0, 12.0}, FULL = {21, 51, 199, 0.1, 10.0, 20.0};
 
 static double urand(uint64_t *s) {
   *s ^= *s >> 12;
@@ -104,13 +108,13 @@ static int copy_groups(const ewdls_db *src, ewdls_db_writer *w) {
 static double synthetic_hr_factor(double qperp) { return 0.3 * qperp / (1.0 + qperp * qperp); }
 
 /* Write a fixture database: slice > 0 gives a single kd node there. */
-static int write_fixture(const char *path, double slice, int synthetic) {
-  double kd[FIX_NKD], qp[FIX_NQP], q[FIX_NQ];
-  const size_t nk = slice > 0 ? 1 : FIX_NKD;
-  for (size_t i = 0; i < nk; i++) kd[i] = slice > 0 ? slice : 0.5 * pow(10.0, 0.1 * (double)i);
-  for (int i = 0; i < FIX_NQP; i++) qp[i] = 0.2 * i;
-  for (int i = 0; i < FIX_NQ; i++) q[i] = 0.2 + 0.1 * i;
-  const size_t N = nk * FIX_NQP * FIX_NQ;
+static int write_fixture(const char *path, double slice, int synthetic, const fixture_grid *gr) {
+  const size_t nk = slice > 0 ? 1 : gr->nkd, nqp = gr->nqp, nq = gr->nq;
+  double *kd = malloc(nk * sizeof *kd), *qp = malloc(nqp * sizeof *qp), *q = malloc(nq * sizeof *q);
+  for (size_t i = 0; i < nk; i++) kd[i] = slice > 0 ? slice : gr->kd0 * pow(10.0, 0.1 * (double)i);
+  for (size_t i = 0; i < nqp; i++) qp[i] = gr->qpmax * (double)i / (double)(nqp - 1);
+  for (size_t i = 0; i < nq; i++) q[i] = 0.2 + (gr->qmax - 0.2) * (double)i / (double)(nq - 1);
+  const size_t N = nk * nqp * nq;
   double *v[5], *e[5];
   for (int c = 0; c < 5; c++) v[c] = calloc(N, sizeof(double)), e[c] = calloc(N, sizeof(double));
   ewdls_db *src = NULL;
@@ -118,9 +122,9 @@ static int write_fixture(const char *path, double slice, int synthetic) {
   ewdls_structure_workspace *ws = ewdls_structure_workspace_alloc(EWDLS_STRUCTURE_WS_DEFAULT);
   int s = ewdls_db_open(SHIPPED, &src);
   for (size_t a = 0; a < nk && !s; a++)
-    for (int b = 0; b < FIX_NQP && !s; b++)
-      for (int c = 0; c < FIX_NQ && !s; c++) {
-        const size_t i = (a * FIX_NQP + b) * FIX_NQ + c;
+    for (size_t b = 0; b < nqp && !s; b++)
+      for (size_t c = 0; c < nq && !s; c++) {
+        const size_t i = (a * nqp + b) * nq + c;
         ewdls_result r;
         s = ewdls_structure_s2_dist(kd[a], q[c], qp[b], ws, &r);
         v[0][i] = v[1][i] = v[4][i] = r.val; /* H_par, H_perp, S2_dist */
@@ -136,10 +140,10 @@ static int write_fixture(const char *path, double slice, int synthetic) {
   if (!s) s = copy_groups(src, w);
   static const char *const name[5] = {"/h2/H_par", "/h2/H_perp", "/h2/H_I", "/h2/H_R", "/h2/S2_dist"};
   const char *axes[3] = {"/h2/kd", "/h2/qperp", "/h2/qpar"};
-  const size_t dims[3] = {nk, FIX_NQP, FIX_NQ};
+  const size_t dims[3] = {nk, nqp, nq};
   if (!s) s = ewdls_db_writer_put_axis(w, axes[0], nk, kd, "1", "kappa d");
-  if (!s) s = ewdls_db_writer_put_axis(w, axes[1], FIX_NQP, qp, "1", "Q_perp d");
-  if (!s) s = ewdls_db_writer_put_axis(w, axes[2], FIX_NQ, q, "1", "Q_par d");
+  if (!s) s = ewdls_db_writer_put_axis(w, axes[1], nqp, qp, "1", "Q_perp d");
+  if (!s) s = ewdls_db_writer_put_axis(w, axes[2], nq, q, "1", "Q_par d");
   for (int c = 0; c < 5 && !s; c++)
     s = ewdls_db_writer_put(w, name[c], 3, dims, axes, v[c], e[c], c < 4 ? "mu0" : "1",
                             synthetic ? "test fixture: identity limit + synthetic off-diagonal parts"
@@ -149,6 +153,7 @@ static int write_fixture(const char *path, double slice, int synthetic) {
   ewdls_db_close(src);
   ewdls_structure_workspace_free(ws);
   for (int c = 0; c < 5; c++) free(v[c]), free(e[c]);
+  free(kd), free(qp), free(q);
   return s;
 }
 
@@ -187,14 +192,46 @@ static void test_dist_accuracy(const ewdls_gamma_table *t) {
          " geometric-mean estimate/actual %.1f\n",
          npts, covered, worst_ratio, max_err, max_est, pow(10.0, sum_log / npts));
   /* The interpolation error estimate is an estimate, not a bound (docs/interpolation.md §3:
-   * 995/1000 covered, worst 1.84x, for S2_dist/S1 on the v1 grid).  Measured here: 293/300,
-   * worst 2.74x, all misses in one kd cell (2.51 .. 3.16, docs/derivations/gamma.md §5).
-   * Ask for 95 % and no point worse than 4x. */
+   * 995/1000 covered, worst 1.84x, for S2_dist/S1 on the v1 grid).  Measured here: 296/300,
+   * worst 1.27x (docs/derivations/gamma.md §5).  Ask for 95 % and no point worse than 4x. */
   EWDLS_CHECK(covered >= 0.95 * npts, "S2_dist: only %d of %d points within the error estimate", covered, npts);
   EWDLS_CHECK(worst_ratio < 4.0, "S2_dist: actual error %.2f x the estimate", worst_ratio);
   /* Meaningful: the largest estimate is within a factor 20 of the largest actual error
    * (an estimate of 2|s - p5| is expected to be ~2-10x the error where resolved). */
   EWDLS_CHECK(max_est < 20 * max_err, "S2_dist: estimate %.2e vs actual %.2e is not meaningful", max_est, max_err);
+}
+
+/* The kd slice (spline collapsed along kd, then a 2-D plan) is the tensor-product spline
+ * itself: compare with a 3-D plan of S2_dist/S1 built here from the fixture's data. */
+static void test_slice_exact(const ewdls_gamma_table *t, const ewdls_db *db) {
+  double *v = NULL, *ax[3] = {0};
+  size_t d[EWDLS_DB_MAX_RANK], da[EWDLS_DB_MAX_RANK];
+  int r, s = ewdls_db_read(db, "/h2/S2_dist", &v, d, &r);
+  const char *const names[3] = {"/h2/kd", "/h2/qperp", "/h2/qpar"};
+  for (int k = 0; k < 3 && !s; k++) s = ewdls_db_read(db, names[k], &ax[k], da, &r);
+  EWDLS_CHECK(s == 0, "read fixture");
+  if (s) return;
+  for (size_t a = 0; a < d[0]; a++)
+    for (size_t l = 0; l < d[1] * d[2]; l++) v[a * d[1] * d[2] + l] *= exp(0.5 * ax[0][a]);
+  const ewdls_interp_axis ia[3] = {
+      {"kd", d[0], ax[0], EWDLS_INTERP_LOG}, {"qperp", d[1], ax[1], EWDLS_INTERP_EVEN}, {"qpar", d[2], ax[2], 0}};
+  ewdls_interp_plan *p = NULL;
+  s = ewdls_interp_plan_alloc("S2_dist", 3, ia, v, NULL, &p);
+  EWDLS_CHECK(s == 0, "3-D plan: %s", ewdls_status_message());
+  uint64_t seed = 77;
+  double worst = 0;
+  for (int i = 0; i < 50 && !s; i++) {
+    const double x[3] = {0.5 * pow(10.0, urand(&seed)), 16 * urand(&seed) - 8, 0.2 + 11.8 * urand(&seed)};
+    double full, sl;
+    s = ewdls_interp_value_only(p, x, &full);
+    s |= ewdls_gamma_dist_scaled(t, EWDLS_GAMMA_Q_S, x[0], x[2], x[1], &sl);
+    worst = fmax(worst, fabs(sl - full) / fmax(fabs(full), 1e-3));
+  }
+  /* rounding of two different summation orders over ~4^3 terms of size ~|S2_dist/S1| */
+  EWDLS_CHECK(s == 0 && worst < 1e-12, "slice vs 3-D spline: %.3g", worst);
+  ewdls_interp_plan_free(p);
+  free(v);
+  for (int k = 0; k < 3; k++) free(ax[k]);
 }
 
 static void g_direct(double kd, ewdls_g2_table *g2t, ewdls_average_workspace *aw, ewdls_result g1[2], ewdls_result g2[2]) {
@@ -427,11 +464,13 @@ int main(int argc, char **argv) {
   if (argc >= 3 && strcmp(argv[1], "--write-fixture") == 0) {
     double slice = 0;
     int synthetic = 0;
+    const fixture_grid *gr = &SMALL;
     for (int i = 3; i < argc; i++) {
       if (strcmp(argv[i], "--slice") == 0 && i + 1 < argc) slice = atof(argv[++i]);
       else if (strcmp(argv[i], "--synthetic") == 0) synthetic = 1;
+      else if (strcmp(argv[i], "--full") == 0) gr = &FULL;
     }
-    int s = write_fixture(argv[2], slice, synthetic);
+    int s = write_fixture(argv[2], slice, synthetic, gr);
     if (s) fprintf(stderr, "test_gamma: fixture: %s\n", ewdls_status_message());
     return s ? EXIT_FAILURE : EXIT_SUCCESS;
   }
@@ -444,9 +483,9 @@ int main(int argc, char **argv) {
   snprintf(fix, sizeof fix, "%s/fixture.h5", dir);
   snprintf(syn, sizeof syn, "%s/synthetic.h5", dir);
   snprintf(slice, sizeof slice, "%s/slice.h5", dir);
-  int s = write_fixture(fix, 0, 0);
-  if (!s) s = write_fixture(syn, 0, 1);
-  if (!s) s = write_fixture(slice, 2.0, 0);
+  int s = write_fixture(fix, 0, 0, &SMALL);
+  if (!s) s = write_fixture(syn, 0, 1, &SMALL);
+  if (!s) s = write_fixture(slice, 2.0, 0, &SMALL);
   EWDLS_CHECK(s == 0, "fixtures: %s", ewdls_status_message());
   for (int synthetic = 0; synthetic < 2 && !s; synthetic++) {
     ewdls_db *db = NULL;
@@ -455,7 +494,7 @@ int main(int argc, char **argv) {
     if (!s) s = ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL, &t);
     EWDLS_CHECK(s == 0, "load: %s", ewdls_status_message());
     if (!s) {
-      if (!synthetic) test_dist_accuracy(t), test_refusals(t);
+      if (!synthetic) test_dist_accuracy(t), test_refusals(t), test_slice_exact(t, db);
       test_gamma_values(t, db, synthetic);
       test_symmetry(t, synthetic);
       test_isosbestic(t, synthetic);

@@ -29,21 +29,25 @@
  *     the /self Delta(z1) table, ewdls_g2_eval) takes 0.3 s per kd.
  *   - H2dist_c, H_I, H_R, S2_dist: interpolated from /h2 (tensor-product not-a-knot
  *     splines, src/interp; LOG axis in kd, EVEN axis in qperp; H_R is odd in qperp and
- *     is mirrored with a sign change on a linear axis instead).  The plans hold the
- *     tables divided by S1 at every kd node (docs/interpolation.md §4: the raw tables
- *     carry exp(-kd/2), which is under-resolved in ln kd), which is also what enters
- *     Gamma2.  Outside the stored grid: EWDLS_ERANGE, message naming the quantity, the
- *     axis and its range.  Length-1 axes (a database for a single kd slice) work when
- *     the query sits on the node.
+ *     is mirrored with a sign change on a linear axis instead).  The tables are divided
+ *     by S1 at every kd node (docs/interpolation.md §4: the raw tables carry exp(-kd/2),
+ *     which is under-resolved in ln kd), which is also what enters Gamma2.  Every query
+ *     has one kd, so the spline is evaluated as a kd slice: collapsed along kd with the
+ *     1-D spline's cardinal weights (exact: the spline is a tensor product), then a 2-D
+ *     plan over (qperp, qpar), built on first use at a kd and cached (21 x 51 x 199
+ *     grid: 20 ms per kd instead of 1 s for full 3-D plans, 35 MB instead of 170 MB).
+ *     Outside the stored grid: EWDLS_ERANGE, message naming the quantity, the axis and
+ *     its range.  Length-1 axes (a database for a single kd slice) work when the query
+ *     sits on the node.
  * Errors: every err is an absolute error estimate, the linear sum of stored errors
- * (the _err data sets), interpolation error estimates (src/interp) and rounding,
- * propagated linearly through the formulas above.  The O(phi^2) truncation of the
+ * (the _err data sets), interpolation error estimates (src/interp; along kd the same
+ * estimate, 2 |spline - 6-node Lagrange| at kd and at its cell centre, computed with the
+ * slice) and rounding, propagated linearly through the formulas above.  The O(phi^2) truncation of the
  * virial expansion is NOT included.
  *
  * Conventions as in ewdls_status.h: int status, results through pointers, one-line
- * messages, never abort.  Thread safety: a table holds a quadrature workspace and
- * the G1 cache, so use one table per thread (the /h2 plans themselves are
- * read-only).
+ * messages, never abort.  Thread safety: a table holds a quadrature workspace, the
+ * G1 cache and the kd slice, so use one table per thread.
  */
 #ifndef EWDLS_GAMMA_H
 #define EWDLS_GAMMA_H

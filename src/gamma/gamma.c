@@ -23,10 +23,16 @@ static const char *const DIST_NAME[DIST_N] = {"H_par", "H_perp", "H_I", "H_R", "
 static const char *const DIST_UNITS[DIST_N] = {"mu0", "mu0", "mu0", "mu0", "1"};
 static const char *const H2_AXES[3] = {"/h2/kd", "/h2/qperp", "/h2/qpar"};
 
+static void slice_free(dist_slice *sl);
+
 void ewdls_gamma_table_free(ewdls_gamma_table *t) {
   if (!t) return;
   for (int c = 0; c < 2; c++) ewdls_interp_plan_free(t->g2[c]);
-  for (int i = 0; i < DIST_N; i++) ewdls_interp_plan_free(t->dist[i]);
+  for (int i = 0; i < DIST_N; i++) free(t->val[i]), free(t->err[i]);
+  for (size_t j = 0; t->unit && j < t->n[0]; j++) ewdls_interp_plan_free(t->unit[j]);
+  free(t->unit);
+  if (t->slice) slice_free(t->slice);
+  free(t->slice);
   for (int k = 0; k < 3; k++) free(t->node[k]);
   ewdls_average_workspace_free(t->avg);
   free(t->cache);
@@ -88,48 +94,46 @@ static int read_dist(const ewdls_db *db, int i, const size_t want[3], double **d
   return EWDLS_SUCCESS;
 }
 
-/* The plan of one /h2 quantity, divided by S1 = exp(-kd/2) at every kd node
- * (docs/interpolation.md §4).  Even quantities use the EVEN axis in qperp; H_R, odd in
- * qperp (docs/derivations/distinct-part.md), is mirrored here with a sign change onto a
+/* The 2-D plan of one /h2 quantity at one kd from the collapsed values v and errors e
+ * ([qperp][qpar]).  Even quantities use the EVEN axis in qperp; H_R, odd in qperp
+ * (docs/derivations/distinct-part.md §3), is mirrored here with a sign change onto a
  * linear axis [-max, max], so qperp = 0 is an interior node for it as well; its value at
- * qperp = 0 is 0 by oddness (a stored nonzero value there is moved into the error). */
-static int plan_dist(ewdls_gamma_table *t, int i, const double *data, const double *err) {
-  const size_t nk = t->n[0], np = t->n[1], nq = t->n[2];
+ * qperp = 0 is 0 by oddness (a nonzero value there is moved into the error). */
+static int plan_slice(const ewdls_gamma_table *t, int i, const double *v, const double *e, ewdls_interp_plan **out) {
+  const size_t np = t->n[1], nq = t->n[2];
   const int odd = i == DIST_HR && t->qperp_sym;
-  const size_t npm = odd ? 2 * np - 1 : np, off = odd ? np - 1 : 0;
-  double *v = malloc(nk * npm * nq * sizeof *v), *e = malloc(nk * npm * nq * sizeof *e);
-  double *px = odd ? malloc(npm * sizeof *px) : NULL;
+  ewdls_interp_axis ax[2] = {{"qperp", np, t->node[1], t->qperp_sym ? EWDLS_INTERP_EVEN : EWDLS_INTERP_LINEAR},
+                             {"qpar", nq, t->node[2], EWDLS_INTERP_LINEAR}};
+  if (!odd) return ewdls_interp_plan_alloc(DIST_NAME[i], 2, ax, v, e, out);
+  const size_t npm = 2 * np - 1, off = np - 1;
+  double *mv = malloc(npm * nq * sizeof *mv), *me = malloc(npm * nq * sizeof *me), *px = malloc(npm * sizeof *px);
   int s = EWDLS_SUCCESS;
-  if (!v || !e || (odd && !px)) {
+  if (!mv || !me || !px) {
     s = ewdls_status_set(EWDLS_ENOMEM, "out of memory for the /h2 tables");
     goto done;
   }
-  for (size_t a = 0; a < nk; a++) {
-    const double inv_s1 = exp(0.5 * t->node[0][a]); /* 1/S1, THEORY.md §3 */
-    for (size_t b = 0; b < np; b++)
-      for (size_t c = 0; c < nq; c++) {
-        const size_t src = (a * np + b) * nq + c;
-        double val = data[src] * inv_s1, er = err[src] * inv_s1;
-        if (odd && b == 0) er += fabs(val), val = 0.0;
-        v[(a * npm + off + b) * nq + c] = val, e[(a * npm + off + b) * nq + c] = er;
-        if (odd) v[(a * npm + off - b) * nq + c] = -val, e[(a * npm + off - b) * nq + c] = er;
-      }
+  for (size_t b = 0; b < np; b++) {
+    px[off + b] = t->node[1][b], px[off - b] = -t->node[1][b];
+    for (size_t c = 0; c < nq; c++) {
+      double val = v[b * nq + c], er = e[b * nq + c];
+      if (b == 0) er += fabs(val), val = 0.0;
+      mv[(off + b) * nq + c] = val, me[(off + b) * nq + c] = er;
+      mv[(off - b) * nq + c] = -val, me[(off - b) * nq + c] = er;
+    }
   }
-  ewdls_interp_axis ax[3] = {{"kd", nk, t->node[0], EWDLS_INTERP_LOG},
-                             {"qperp", np, t->node[1], t->qperp_sym ? EWDLS_INTERP_EVEN : EWDLS_INTERP_LINEAR},
-                             {"qpar", nq, t->node[2], EWDLS_INTERP_LINEAR}};
-  if (odd) {
-    for (size_t b = 0; b < np; b++) px[off + b] = t->node[1][b], px[off - b] = -t->node[1][b];
-    ax[1] = (ewdls_interp_axis){"qperp", npm, px, EWDLS_INTERP_LINEAR};
-  }
-  s = ewdls_interp_plan_alloc(DIST_NAME[i], 3, ax, v, e, &t->dist[i]);
+  ax[0] = (ewdls_interp_axis){"qperp", npm, px, EWDLS_INTERP_LINEAR};
+  s = ewdls_interp_plan_alloc(DIST_NAME[i], 2, ax, mv, me, out);
 done:
-  free(v);
-  free(e);
+  free(mv);
+  free(me);
   free(px);
   return s;
 }
 
+/* Read the /h2 tables, divided by S1 = exp(-kd/2) at every kd node (docs/interpolation.md
+ * §4: the raw tables carry exp(-kd/2), under-resolved in ln kd), and the kd spline's
+ * cardinal functions (1-D plans of the unit vectors, so the weights are the interp
+ * module's own not-a-knot spline in ln kd). */
 static int load_dist(const ewdls_db *db, ewdls_gamma_table *t) {
   int s = EWDLS_SUCCESS;
   for (int k = 0; k < 3 && !s; k++) {
@@ -140,18 +144,126 @@ static int load_dist(const ewdls_db *db, ewdls_gamma_table *t) {
     if ((s = ewdls_db_read(db, H2_AXES[k], &t->node[k], dims, &rank))) return s;
     if (rank != 1) return ewdls_status_set(EWDLS_EFORMAT, "%s is not a 1-D axis", H2_AXES[k]);
     t->n[k] = dims[0];
+    for (size_t j = 1; j < t->n[k]; j++)
+      if (!(t->node[k][j] > t->node[k][j - 1]))
+        return ewdls_status_set(EWDLS_EFORMAT, "%s is not increasing", H2_AXES[k]);
   }
+  if (!(t->node[0][0] > 0)) return ewdls_status_set(EWDLS_EFORMAT, "/h2/kd has a node <= 0");
+  if (t->n[0] > EWDLS_GAMMA_MAX_KD)
+    return ewdls_status_set(EWDLS_EFORMAT, "/h2/kd has %zu nodes, more than %d", t->n[0], EWDLS_GAMMA_MAX_KD);
   /* Q_perp symmetry (THEORY.md §3: S and H even in Q_perp, H_R odd) is used when the
-   * stored axis starts at Q_perp = 0 and increases, as the generator writes it. */
-  t->qperp_sym = t->node[1][0] == 0.0 && (t->n[1] == 1 || t->node[1][1] > 0.0);
+   * stored axis starts at Q_perp = 0, as the generator writes it. */
+  t->qperp_sym = t->node[1][0] == 0.0;
+  const size_t nk = t->n[0], nl = t->n[1] * t->n[2];
   for (int i = 0; i < DIST_N && !s; i++) {
-    double *data = NULL, *err = NULL;
-    s = read_dist(db, i, t->n, &data, &err);
-    if (!s) s = plan_dist(t, i, data, err);
-    free(data);
-    free(err);
+    if ((s = read_dist(db, i, t->n, &t->val[i], &t->err[i]))) return s;
+    for (size_t a = 0; a < nk; a++) {
+      const double inv_s1 = exp(0.5 * t->node[0][a]); /* 1/S1, THEORY.md §3 */
+      for (size_t l = 0; l < nl; l++) t->val[i][a * nl + l] *= inv_s1, t->err[i][a * nl + l] *= inv_s1;
+    }
+  }
+  double *e = calloc(nk, sizeof *e);
+  if (!e || !(t->unit = calloc(nk, sizeof *t->unit)) || !(t->slice = calloc(1, sizeof *t->slice))) {
+    free(e);
+    return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the /h2 tables");
+  }
+  const ewdls_interp_axis ax = {"kd", nk, t->node[0], EWDLS_INTERP_LOG};
+  for (size_t j = 0; j < nk && !s; j++) {
+    e[j] = 1.0;
+    s = ewdls_interp_plan_alloc("/h2", 1, &ax, e, NULL, &t->unit[j]);
+    e[j] = 0.0;
+  }
+  free(e);
+  return s;
+}
+
+/* Reference rule of the kd-axis error estimate (docs/interpolation.md §3, eq. 5-6, the
+ * interp module's definition applied to the kd axis alone): the Lagrange interpolant
+ * through REF_NODES nodes around the cell (degree 5), SAFETY x |spline - Lagrange| at
+ * the point and at the cell centre; axes with fewer than 5 nodes get no estimate (the
+ * reference would equal the spline). */
+#define REF_NODES 6
+#define SAFETY 2.0
+
+static void lagrange(const double *u, size_t j0, size_t m, double x, double *w) {
+  for (size_t r = 0; r < m; r++) {
+    double num = 1.0, den = 1.0;
+    for (size_t c = 0; c < m; c++)
+      if (c != r) num *= x - u[j0 + c], den *= u[j0 + r] - u[j0 + c];
+    w[r] = num / den;
+  }
+}
+
+/* Weights along kd: ws (spline at kd), dx, dc (spline minus Lagrange at kd and at the
+ * centre of its cell; zero when the estimate does not apply). */
+static int kd_weights(const ewdls_gamma_table *t, double kd, double *ws, double *dx, double *dc) {
+  const size_t n = t->n[0];
+  int s = EWDLS_SUCCESS;
+  for (size_t j = 0; j < n && !s; j++) s = ewdls_interp_value_only(t->unit[j], &kd, &ws[j]);
+  for (size_t j = 0; j < n; j++) dx[j] = dc[j] = 0.0;
+  if (s || n < 5) return s;
+  double u[EWDLS_GAMMA_MAX_KD], lx[REF_NODES], lc[REF_NODES], wc[EWDLS_GAMMA_MAX_KD];
+  for (size_t j = 0; j < n; j++) u[j] = log(t->node[0][j]);
+  const double x = log(kd);
+  size_t i = 0;
+  while (i + 2 < n && x > u[i + 1]) i++; /* cell [u_i, u_i+1] */
+  const size_t m = n < REF_NODES ? n : REF_NODES, back = (m - 1) / 2;
+  size_t j0 = i >= back ? i - back : 0;
+  if (j0 + m > n) j0 = n - m;
+  const double xc = 0.5 * (u[i] + u[i + 1]), kdc = exp(xc);
+  lagrange(u, j0, m, x, lx);
+  lagrange(u, j0, m, xc, lc);
+  for (size_t j = 0; j < n && !s; j++) s = ewdls_interp_value_only(t->unit[j], &kdc, &wc[j]);
+  for (size_t j = 0; j < n; j++) {
+    const int in = j >= j0 && j < j0 + m;
+    dx[j] = ws[j] - (in ? lx[j - j0] : 0.0);
+    dc[j] = wc[j] - (in ? lc[j - j0] : 0.0);
   }
   return s;
+}
+
+static void slice_free(dist_slice *sl) {
+  for (int i = 0; i < DIST_N; i++) ewdls_interp_plan_free(sl->plan[i]), sl->plan[i] = NULL;
+  sl->valid = 0;
+}
+
+/* Collapse every /h2 table along kd: value = sum_j ws_j y_j; error = sum_j |ws_j| e_j
+ * (linear propagation of the stored errors) + SAFETY max(|sum dx_j y_j|, |sum dc_j y_j|)
+ * (the kd-axis interpolation estimate). */
+int gamma_slice(const ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plans) {
+  dist_slice *sl = t->slice;
+  if (sl->valid && sl->kd == kd) {
+    *plans = sl->plan;
+    return EWDLS_SUCCESS;
+  }
+  slice_free(sl);
+  if (isnan(kd)) return ewdls_status_set(EWDLS_EINVAL, "kd is NaN");
+  double ws[EWDLS_GAMMA_MAX_KD], dx[EWDLS_GAMMA_MAX_KD], dc[EWDLS_GAMMA_MAX_KD];
+  int s = kd_weights(t, kd, ws, dx, dc);
+  if (s) return s;
+  const size_t nk = t->n[0], nl = t->n[1] * t->n[2];
+  double *v = malloc(nl * sizeof *v), *e = malloc(nl * sizeof *e);
+  if (!v || !e) s = ewdls_status_set(EWDLS_ENOMEM, "out of memory for the /h2 slice");
+  for (int i = 0; i < DIST_N && !s; i++) {
+    for (size_t l = 0; l < nl; l++) {
+      double sv = 0, se = 0, sx = 0, sc = 0;
+      for (size_t j = 0; j < nk; j++) {
+        const double y = t->val[i][j * nl + l];
+        sv += ws[j] * y, se += fabs(ws[j]) * t->err[i][j * nl + l], sx += dx[j] * y, sc += dc[j] * y;
+      }
+      v[l] = sv, e[l] = se + SAFETY * fmax(fabs(sx), fabs(sc));
+    }
+    s = plan_slice(t, i, v, e, &sl->plan[i]);
+  }
+  free(v);
+  free(e);
+  if (s) {
+    slice_free(sl);
+    return s;
+  }
+  sl->valid = 1, sl->kd = kd;
+  *plans = sl->plan;
+  return EWDLS_SUCCESS;
 }
 
 int ewdls_gamma_table_load(const ewdls_db *db, unsigned what, ewdls_gamma_table **out) {
@@ -194,8 +306,12 @@ int ewdls_gamma_axis(const ewdls_gamma_table *t, int axis, double *lo, double *h
   }
   if (axis < 0 || axis > 2) return ewdls_status_set(EWDLS_EINVAL, "gamma table: axis %d is not -1, 0, 1 or 2", axis);
   int s = need(t, EWDLS_GAMMA_DIST);
-  /* The H_par plan carries the stored axes (H_R's qperp axis is the mirrored one). */
-  return s ? s : ewdls_interp_axis_info(t->dist[DIST_HPAR], axis, n, lo, hi);
+  if (s) return s;
+  const size_t nn = t->n[axis];
+  if (n) *n = nn;
+  if (lo) *lo = axis == 1 && t->qperp_sym ? -t->node[1][nn - 1] : t->node[axis][0];
+  if (hi) *hi = t->node[axis][nn - 1];
+  return EWDLS_SUCCESS;
 }
 
 /* Product a b of two results: |a| eb + |b| ea + rounding. */
@@ -243,9 +359,11 @@ int ewdls_gamma_eval_self(const ewdls_gamma_table *t, double kd, ewdls_gamma_sel
 int gamma_dist_scaled_all(const ewdls_gamma_table *t, double kd, double qpar, double qperp, ewdls_result out[DIST_N]) {
   int s = need(t, EWDLS_GAMMA_DIST);
   if (s) return s;
-  const double x[3] = {kd, qperp, qpar};
+  ewdls_interp_plan *const *p;
+  if ((s = gamma_slice(t, kd, &p))) return s;
+  const double x[2] = {qperp, qpar};
   for (int i = 0; i < DIST_N; i++)
-    if ((s = ewdls_interp_eval_result(t->dist[i], x, &out[i]))) return s;
+    if ((s = ewdls_interp_eval_result(p[i], x, &out[i]))) return s;
   return EWDLS_SUCCESS;
 }
 
@@ -314,6 +432,8 @@ int ewdls_gamma_dist_scaled(const ewdls_gamma_table *t, ewdls_gamma_quantity q, 
   int s = need(t, EWDLS_GAMMA_DIST);
   if (s) return s;
   if ((unsigned)q >= EWDLS_GAMMA_NQ) return ewdls_status_set(EWDLS_EINVAL, "gamma: unknown quantity %d", (int)q);
-  const double x[3] = {kd, qperp, qpar};
-  return ewdls_interp_value_only(t->dist[gamma_plan_of(q)], x, val);
+  ewdls_interp_plan *const *p;
+  if ((s = gamma_slice(t, kd, &p))) return s;
+  const double x[2] = {qperp, qpar};
+  return ewdls_interp_value_only(p[gamma_plan_of(q)], x, val);
 }

@@ -7,6 +7,10 @@
 
 struct ewdls_average_workspace;
 
+/* Most kd nodes of an /h2 table (the generator writes 21): the slice weights live on the
+ * stack. */
+#define EWDLS_GAMMA_MAX_KD 1024
+
 /* The /h2 plans, in this order. */
 enum dist_index { DIST_HPAR = 0, DIST_HPERP, DIST_HI, DIST_HR, DIST_S2, DIST_N };
 
@@ -17,20 +21,35 @@ typedef struct {
   ewdls_result par, perp;
 } g1_cache;
 
+/* The /h2 tables at one kd: the tensor-product spline collapsed along kd (exact: the
+ * spline is a tensor product of 1-D cardinal splines), as 2-D plans over (qperp, qpar)
+ * whose "stored" errors carry the propagated stored errors and the kd-axis
+ * interpolation estimate (gamma.c, docs/derivations/gamma.md §5). */
+typedef struct {
+  int valid;
+  double kd;
+  ewdls_interp_plan *plan[DIST_N];
+} dist_slice;
+
 struct ewdls_gamma_table {
   unsigned what;
-  ewdls_interp_plan *g2[2];        /* G2_par, G2_perp over kd (LOG) */
-  ewdls_interp_plan *dist[DIST_N]; /* /h2 quantities divided by S1, axes (kd, qperp, qpar) */
-  double *node[3];                 /* stored /h2 axes kd, qperp, qpar */
+  ewdls_interp_plan *g2[2];          /* G2_par, G2_perp over kd (LOG) */
+  double *node[3];                   /* stored /h2 axes kd, qperp, qpar */
   size_t n[3];
-  int qperp_sym;                   /* the qperp axis starts at 0: symmetry used */
+  int qperp_sym;                     /* the qperp axis starts at 0: symmetry used */
+  double *val[DIST_N], *err[DIST_N]; /* /h2 data and errors divided by S1, [kd][qperp][qpar] */
+  ewdls_interp_plan **unit;          /* n[0] 1-D plans (LOG kd) of the unit vectors: spline weights */
   struct ewdls_average_workspace *avg;
-  g1_cache *cache;                 /* mutable through a const table: one table per thread */
+  g1_cache *cache;                   /* mutable through a const table: one table per thread */
+  dist_slice *slice;                 /* likewise */
 };
 
 /* All /h2 quantities divided by S1 at one point, with errors. */
 int gamma_dist_scaled_all(const ewdls_gamma_table *t, double kd, double qpar, double qperp,
                           ewdls_result out[DIST_N]);
+
+/* The 2-D plans (qperp, qpar) of the slice at kd (built on first use). */
+int gamma_slice(const ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plans);
 
 /* The plan holding quantity q. */
 static inline int gamma_plan_of(ewdls_gamma_quantity q) {

@@ -33,20 +33,20 @@ const char *ewdls_gamma_quantity_name(ewdls_gamma_quantity q) {
   return (unsigned)q < EWDLS_GAMMA_NQ ? QNAME[q] : "?";
 }
 
+/* The scanned function: the 2-D (qperp, qpar) plan of the slice at kd. */
 typedef struct {
   const ewdls_interp_plan *plan;
-  double kd, fixed;
+  double fixed;
   ewdls_gamma_scan scan;
 } scan_fn;
 
-static void point(const scan_fn *p, double x, double out[3]) {
-  out[0] = p->kd;
-  out[1] = p->scan == EWDLS_GAMMA_SCAN_QPERP ? x : p->fixed;
-  out[2] = p->scan == EWDLS_GAMMA_SCAN_QPERP ? p->fixed : x;
+static void point(const scan_fn *p, double x, double out[2]) {
+  out[0] = p->scan == EWDLS_GAMMA_SCAN_QPERP ? x : p->fixed;
+  out[1] = p->scan == EWDLS_GAMMA_SCAN_QPERP ? p->fixed : x;
 }
 
 static double value_at(const scan_fn *p, double x) {
-  double pt[3], v;
+  double pt[2], v;
   point(p, x, pt);
   return ewdls_interp_value_only(p->plan, pt, &v) ? NAN : v;
 }
@@ -92,7 +92,7 @@ static int refine(scan_fn *p, double lo, double hi, double *root, double *width)
 /* Error of the root: the interpolant's error estimate over |slope| plus the bracket. */
 static int root_error(const scan_fn *p, double root, double width, double spacing, double lo, double hi,
                       double *err) {
-  double pt[3];
+  double pt[2];
   ewdls_result r;
   point(p, root, pt);
   int s = ewdls_interp_eval_result(p->plan, pt, &r);
@@ -111,17 +111,19 @@ int ewdls_gamma_isosbestic(const ewdls_gamma_table *t, double kd, ewdls_gamma_sc
   if (scan != EWDLS_GAMMA_SCAN_QPAR && scan != EWDLS_GAMMA_SCAN_QPERP)
     return ewdls_status_set(EWDLS_EINVAL, "isosbestic: unknown scan %d", (int)scan);
   *out = (ewdls_gamma_crossing){0, {NAN, NAN}, NAN, NULL};
-  scan_fn p = {t->dist[gamma_plan_of(q)], kd, fixed, scan};
+  ewdls_interp_plan *const *plans;
+  int s = gamma_slice(t, kd, &plans);
+  if (s) return s;
+  scan_fn p = {plans[gamma_plan_of(q)], fixed, scan};
   size_t m = 0;
   double *x = samples(t, scan, &m), *f = malloc(m * sizeof *f);
-  int s = EWDLS_SUCCESS;
   if (!x || !f) {
     s = ewdls_status_set(EWDLS_ENOMEM, "out of memory for the isosbestic scan");
     goto done;
   }
   /* The first sample with the full check, so that a kd or fixed value outside the grid
    * comes back as EWDLS_ERANGE with the interpolation module's message. */
-  double pt[3], fmax_abs = 0;
+  double pt[2], fmax_abs = 0;
   for (size_t j = 0; j < m && !s; j++) {
     point(&p, x[j], pt);
     s = ewdls_interp_value_only(p.plan, pt, &f[j]);
