@@ -13,13 +13,6 @@
 
 static const char PROG[] = "ewdls-query dsb";
 
-/* Above this phi the first-order virial ratios are only indicative: the O(phi^2)
- * term of <D^s>_kappa is not known here (at phi = 0.25 the bulk fit's own phi^2
- * and phi^3 terms already change D_b^s by 4%, eq. 9). */
-#define DSB_WARN_PHI 0.25
-/* The fits of eq. 9 are quoted up to phi = 0.5 (Riest et al. 2015); phi < 0.5 here. */
-#define DSB_MAX_PHI 0.5
-
 /* Columns of the --kd table (wall_names below). */
 enum { COL_DS = 4, COL_RATIO = 6, COL_DS_ERR = 10, COL_RATIO_ERR = 12, NCOL = 16 };
 
@@ -44,8 +37,8 @@ int query_cmd_dsb(int argc, char **argv) {
         "<D^s>_kappa/D0 = G1 + phi G2 (Ds_perp, Ds_par; first order in phi, G2 from\n"
         "the database) and the ratios <D^s>_kappa/D_b^s for both fits\n"
         "(perp_Abade2011, par_Abade2011, perp_Riest2015, par_Riest2015).  Errors\n"
-        "(--errors) are those of G1, G2; the omitted O(phi^2) is not included, and\n"
-        "phi > 0.25 gives a warning on stderr.");
+        "(--errors) are those of G1, G2; the omitted O(phi^2) is not included; phi in\n"
+        "[0, 0.5), with --kd a warning on stderr above 0.25.");
     if (r >= 0) return r;
   }
   double *phi = NULL, *kd = NULL;
@@ -55,19 +48,8 @@ int query_cmd_dsb(int argc, char **argv) {
   ewdls_average_workspace *w = NULL;
   ewdls_g2_table *g2 = NULL;
   if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
-  if (!ewdls_cli_value(opts, nopts, "phi")) {
-    s = ewdls_status_set(EWDLS_EINVAL, "--phi: required");
-    goto fail;
-  }
-  if ((s = ewdls_cli_parse_list("--phi", ewdls_cli_value(opts, nopts, "phi"), 0.0, &phi, &n))) goto fail;
-  double phi_max = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    if (!(phi[i] < DSB_MAX_PHI)) {
-      s = ewdls_status_set(EWDLS_EINVAL, "--phi: %g not below %g, the range of the fits", phi[i], DSB_MAX_PHI);
-      goto fail;
-    }
-    if (phi[i] > phi_max) phi_max = phi[i];
-  }
+  double phi_max = 0.0; /* phi in [0, 0.5): the fits are quoted up to 0.5 (eq. 9) */
+  if ((s = query_phi_list(ewdls_cli_value(opts, nopts, "phi"), &phi, &n, &phi_max))) goto fail;
   const char *kd_text = ewdls_cli_value(opts, nopts, "kd");
   if (kd_text && (s = ewdls_cli_parse_list("--kd", kd_text, 0.0, &kd, &nk))) goto fail;
   for (size_t k = 0; k < nk; k++)
@@ -114,9 +96,7 @@ int query_cmd_dsb(int argc, char **argv) {
       if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
     }
   }
-  if (kd && phi_max > DSB_WARN_PHI)
-    fprintf(stderr, "%s: warning: --phi: %g above %g: the near-wall ratios are first order in phi\n", PROG, phi_max,
-            DSB_WARN_PHI);
+  if (kd) query_phi_warn(PROG, phi_max); /* the near-wall ratios are first order in phi */
   if ((s = ewdls_cli_table_print(t, stdout, fmt))) goto fail;
   goto done;
 bad_phi: {

@@ -27,17 +27,13 @@ static const char PROG[] = "ewdls-query scene";
 #define NM 1e-9
 #define MPAS 1e-3
 #define DEG (3.14159265358979323846 / 180.0)
-/* Above this phi the virial approximation is known to fail (Liu et al. 2015, as quoted
- * in ewdls_gamma.h): a warning, not an error. */
-#define SCENE_WARN_PHI 0.25
-
 /* Columns: the fixed ones, then (with R) the back-reflection ones, then errors. */
-static const char *const COLS[] = {"theta", "alpha_r", "kd", "qpar", "qperp", "D0", "Gamma1", "Gamma2", "Gamma",
+static const char *const COLS[] = {"theta", "alpha_r", "phi", "kd", "qpar", "qperp", "D0", "Gamma1", "Gamma2", "Gamma",
                                    "Gamma1_s", "Gamma2_s", "Gamma_s"};
 static const char *const COLS_R[] = {"qpar_R", "P_P", "P_R", "Gamma_R", "Gamma_bc", "Gamma_bc_s"};
 static const char *const COLS_ERR[] = {"Gamma1_err", "Gamma2_err", "Gamma_err", "Gamma_s_err"};
 static const char *const COLS_R_ERR[] = {"Gamma_bc_err", "Gamma_bc_s_err"};
-enum { NC = 12, NC_R = 6, NC_ERR = 4, NC_R_ERR = 2, NC_MAX = NC + NC_R + NC_ERR + NC_R_ERR };
+enum { NC = 13, NC_R = 6, NC_ERR = 4, NC_R_ERR = 2, NC_MAX = NC + NC_R + NC_ERR + NC_R_ERR };
 
 /* A required number > 0 (hi: upper bound, inclusive, or INFINITY). */
 static int positive(const ewdls_cli_option *opts, size_t nopts, const char *name, double hi, double *v) {
@@ -57,21 +53,13 @@ static int blame(const char *flag, int s) {
   return ewdls_status_set(s == EWDLS_ERANGE ? EWDLS_ERANGE : EWDLS_EINVAL, "%s: %s", flag, msg);
 }
 
-/* x inside the stored axis of the table (ewdls_gamma_axis), else a message naming the
- * option, the dimensionless value, the grid and what else sets the value. */
-static int in_grid(const ewdls_gamma_table *t, int axis, double x, const char *flag, const char *what,
-                   const char *grid, const char *hint) {
-  double lo, hi;
-  size_t n;
-  int s = ewdls_gamma_axis(t, axis, &lo, &hi, &n);
-  if (s) return s;
-  if (x >= lo && x <= hi) return EWDLS_SUCCESS;
-  return ewdls_status_set(EWDLS_ERANGE, "%s: %s = %.6g outside the database's grid %s [%g, %g] (%s)", flag, what, x,
-                          grid, lo, hi, hint);
-}
-
-static const char KD_HINT[] = "kd = 2 kappa a, set by --lambda, --n-glass, --n-solvent, --alpha-i, --radius";
-static const char Q_HINT[] = "Q d = 2 a (2 pi n2/lambda) x angle factor, set by --lambda, --n-solvent, --radius";
+/* What a grid limit names: the option, the dimensionless quantity and what sets it
+ * (query_gamma_check adds the value and the stored range). */
+static const char KD_LIMIT[] =
+    "--alpha-i: kd = 2 kappa a (set by --lambda, --n-glass, --n-solvent, --alpha-i, --radius)";
+static const char QPAR_LIMIT[] = "--theta: qpar = Q_par d";
+static const char QPAR_R_LIMIT[] = "--theta: qpar_R = Q_par d of the reflected wave (theta_R = 180 - theta)";
+static const char QPERP_LIMIT[] = "--alpha-r: qperp = Q_perp d";
 
 /* Dimensionless Q of a detector at (theta, alpha_r) [rad], lengths in d = 2a. */
 static int scattering_vector(double lambda, double n2, double theta, double alpha_r, double d, double *qpar,
@@ -94,7 +82,7 @@ int query_cmd_scene(int argc, char **argv) {
       {"radius", 1, "NM", "sphere radius a, nm", NULL},
       {"temperature", 1, "K", "temperature, K", NULL},
       {"viscosity", 1, "MPAS", "solvent viscosity, mPa s", NULL},
-      {"phi", 1, "PHI", "volume fraction, 0 <= phi < 0.5 (warning above 0.25)", NULL},
+      {"phi", 1, "LIST", "volume fractions, 0 <= phi < 0.5 (warning above 0.25)", NULL},
       {"reflectance", 1, "R", "lens-exit reflectance R in [0, 1]: add the back-reflection correction", NULL},
       EWDLS_CLI_OPT_ERRORS,
       EWDLS_CLI_OPT_FORMAT,
@@ -107,21 +95,21 @@ int query_cmd_scene(int argc, char **argv) {
     const int r = ewdls_cli_begin(
         argc, argv, PROG, opts, nopts,
         "ewdls-query scene --lambda NM --n-glass N1 --n-solvent N2 --alpha-i DEG --theta LIST\n"
-        "       --alpha-r LIST --radius NM --temperature K --viscosity MPAS --phi PHI\n"
+        "       --alpha-r LIST --radius NM --temperature K --viscosity MPAS --phi LIST\n"
         "       [--reflectance R] [--errors] [--format FMT] [--db FILE]",
         "An EWDLS experiment in laboratory units: kd, qpar = Q_par d, qperp = Q_perp d\n"
         "(THEORY.md §6 with the in-plane wave number k0 n2), D0 = kT/(6 pi eta a) in\n"
         "m^2/s, Gamma1, Gamma2 (per unit phi) and Gamma = Gamma1 + phi Gamma2 in D0/d^2\n"
-        "and, columns *_s, in 1/s.  One row per (theta, alpha_r) (theta, alpha_r in\n"
-        "degrees).  With --reflectance: qpar_R at theta_R = 180 - theta, the form\n"
+        "and, columns *_s, in 1/s.  One row per (theta, alpha_r, phi) (angles in\n"
+        "degrees, phi innermost).  With --reflectance: qpar_R at theta_R = 180 - theta, the form\n"
         "factors P_P, P_R, Gamma_R (D0/d^2) and the back-reflection-corrected Gamma_bc\n"
         "(D0/d^2) and Gamma_bc_s (1/s).  Errors (--errors): the tables' error estimates;\n"
         "the O(phi^2) truncation is not included.");
     if (r >= 0) return r;
   }
-  double lambda, n1, n2, alpha_i, radius, temp, visc, phi, refl = 0.0;
-  double *theta = NULL, *alpha_r = NULL;
-  size_t nth = 0, nar = 0;
+  double lambda, n1, n2, alpha_i, radius, temp, visc, refl = 0.0, phi_max = 0.0;
+  double *theta = NULL, *alpha_r = NULL, *phi = NULL;
+  size_t nth = 0, nar = 0, nphi = 0;
   ewdls_db *db = NULL;
   ewdls_gamma_table *gt = NULL;
   ewdls_cli_table *t = NULL;
@@ -132,11 +120,7 @@ int query_cmd_scene(int argc, char **argv) {
       (s = positive(opts, nopts, "temperature", INFINITY, &temp)) ||
       (s = positive(opts, nopts, "viscosity", INFINITY, &visc)))
     goto fail;
-  if (!ewdls_cli_value(opts, nopts, "phi")) {
-    s = ewdls_status_set(EWDLS_EINVAL, "--phi: required");
-    goto fail;
-  }
-  if ((s = ewdls_cli_parse_bounded("--phi", ewdls_cli_value(opts, nopts, "phi"), 0.0, 0.5, 1, &phi))) goto fail;
+  if ((s = query_phi_list(ewdls_cli_value(opts, nopts, "phi"), &phi, &nphi, &phi_max))) goto fail;
   const int with_r = ewdls_cli_value(opts, nopts, "reflectance") != NULL;
   if (with_r && (s = ewdls_cli_parse_bounded("--reflectance", ewdls_cli_value(opts, nopts, "reflectance"), 0.0, 1.0, 0,
                                              &refl)))
@@ -172,15 +156,10 @@ int query_cmd_scene(int argc, char **argv) {
   if ((s = ewdls_experiment_d0(temp, visc * MPAS, a, &d0))) goto fail;
   const double kd = kappa * d;
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  if ((s = ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL, &gt))) {
-    s = blame("--db", s);
-    goto fail;
-  }
+  if ((s = query_gamma_load(db, EWDLS_GAMMA_ALL, &gt))) goto fail;
   /* kd inside both stored kd axes (/g2 and /h2); named after the incidence angle, the
-   * usual knob (kd also depends on --lambda, --n-glass, --n-solvent, --radius) */
-  if ((s = in_grid(gt, -1, kd, "--alpha-i", "kd", "/g2/kd", KD_HINT)) ||
-      (s = in_grid(gt, 0, kd, "--alpha-i", "kd", "/h2/kd", KD_HINT)))
-    goto fail;
+   * usual knob */
+  if ((s = query_gamma_check(gt, -1, KD_LIMIT, &kd, 1)) || (s = query_gamma_check(gt, 0, KD_LIMIT, &kd, 1))) goto fail;
   const char *names[NC_MAX];
   size_t nc = 0;
   for (int i = 0; i < NC; i++) names[nc++] = COLS[i];
@@ -194,44 +173,44 @@ int query_cmd_scene(int argc, char **argv) {
   const double rate = d0 / (d * d); /* 1 D0/d^2 in 1/s (eq. 4) */
   for (size_t i = 0; i < nth; i++)
     for (size_t j = 0; j < nar; j++) {
-      double qpar, qperp, qpar_r = 0.0;
-      ewdls_gamma_parts g, gr;
+      double qpar, qperp, qpar_r = 0.0, pp = 0.0, pr = 0.0;
       if ((s = scattering_vector(lambda * NM, n2, theta[i] * DEG, alpha_r[j] * DEG, d, &qpar, &qperp))) goto fail;
-      if ((s = in_grid(gt, 2, qpar, "--theta", "qpar", "/h2/qpar", Q_HINT)) ||
-          (s = in_grid(gt, 1, qperp, "--alpha-r", "qperp", "/h2/qperp", Q_HINT)))
+      if ((s = query_gamma_check(gt, 2, QPAR_LIMIT, &qpar, 1)) || (s = query_gamma_check(gt, 1, QPERP_LIMIT, &qperp, 1)))
         goto fail;
-      if ((s = ewdls_gamma_eval(gt, kd, qpar, qperp, phi, &g))) goto fail;
-      double row[NC_MAX] = {theta[i], alpha_r[j], kd, qpar, qperp, d0, g.gamma1.val, g.gamma2.val, g.gamma.val,
-                            g.gamma1.val * rate, g.gamma2.val * rate, g.gamma.val * rate};
-      size_t c = NC;
-      double bc = 0.0, bc_err = 0.0;
       if (with_r) {
-        double pp, pr;
         /* the back-reflected wave runs the other way: theta_R = 180 deg - theta (eq. 8) */
-        if ((s = scattering_vector(lambda * NM, n2, (180.0 - theta[i]) * DEG, alpha_r[j] * DEG, d, &qpar_r, &qperp)))
+        double qperp_r;
+        if ((s = scattering_vector(lambda * NM, n2, (180.0 - theta[i]) * DEG, alpha_r[j] * DEG, d, &qpar_r, &qperp_r)))
           goto fail;
-        if ((s = in_grid(gt, 2, qpar_r, "--theta", "qpar_R (theta_R = 180 - theta)", "/h2/qpar", Q_HINT)))
-          goto fail;
-        if ((s = ewdls_gamma_eval(gt, kd, qpar_r, qperp, phi, &gr))) goto fail;
+        if ((s = query_gamma_check(gt, 2, QPAR_R_LIMIT, &qpar_r, 1))) goto fail;
         if ((s = ewdls_experiment_form_factor(kd, qpar, qperp, &pp)) ||
-            (s = ewdls_experiment_form_factor(kd, qpar_r, qperp, &pr)) ||
-            (s = ewdls_experiment_backreflection(pp, g.gamma.val, refl, pr, gr.gamma.val, &bc)))
+            (s = ewdls_experiment_form_factor(kd, qpar_r, qperp, &pr)))
           goto fail;
-        const double wp = pp / (pp + refl * pr); /* > 0: checked by the call above */
-        bc_err = wp * g.gamma.err + (1.0 - wp) * gr.gamma.err;
-        const double more[NC_R] = {qpar_r, pp, pr, gr.gamma.val, bc, bc * rate};
-        for (int k = 0; k < NC_R; k++) row[c++] = more[k];
       }
-      if (errors) {
-        const double e[NC_ERR] = {g.gamma1.err, g.gamma2.err, g.gamma.err, g.gamma.err * rate};
-        for (int k = 0; k < NC_ERR; k++) row[c++] = e[k];
-        if (with_r) row[c++] = bc_err, row[c++] = bc_err * rate;
+      for (size_t k = 0; k < nphi; k++) {
+        ewdls_gamma_parts g, gr;
+        if ((s = ewdls_gamma_eval(gt, kd, qpar, qperp, phi[k], &g))) goto fail;
+        double row[NC_MAX] = {theta[i], alpha_r[j], phi[k], kd, qpar, qperp, d0, g.gamma1.val, g.gamma2.val,
+                              g.gamma.val, g.gamma1.val * rate, g.gamma2.val * rate, g.gamma.val * rate};
+        size_t c = NC;
+        double bc = 0.0, bc_err = 0.0;
+        if (with_r) {
+          if ((s = ewdls_gamma_eval(gt, kd, qpar_r, qperp, phi[k], &gr))) goto fail;
+          if ((s = ewdls_experiment_backreflection(pp, g.gamma.val, refl, pr, gr.gamma.val, &bc))) goto fail;
+          const double wp = pp / (pp + refl * pr); /* > 0: checked by the call above */
+          bc_err = wp * g.gamma.err + (1.0 - wp) * gr.gamma.err;
+          const double more[NC_R] = {qpar_r, pp, pr, gr.gamma.val, bc, bc * rate};
+          for (int m = 0; m < NC_R; m++) row[c++] = more[m];
+        }
+        if (errors) {
+          const double e[NC_ERR] = {g.gamma1.err, g.gamma2.err, g.gamma.err, g.gamma.err * rate};
+          for (int m = 0; m < NC_ERR; m++) row[c++] = e[m];
+          if (with_r) row[c++] = bc_err, row[c++] = bc_err * rate;
+        }
+        if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
       }
-      if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
     }
-  if (phi > SCENE_WARN_PHI)
-    fprintf(stderr, "%s: warning: --phi: %g above %g, where the first-order virial Gamma is unreliable\n", PROG, phi,
-            SCENE_WARN_PHI);
+  query_phi_warn(PROG, phi_max);
   if ((s = ewdls_cli_table_print(t, stdout, fmt))) goto fail;
   goto done;
 fail:
@@ -242,5 +221,6 @@ done:
   ewdls_db_close(db);
   free(theta);
   free(alpha_r);
+  free(phi);
   return rc;
 }

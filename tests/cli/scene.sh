@@ -57,7 +57,8 @@ ref='
     th = $c["theta"] * pi / 180; ar = $c["alpha_r"] * pi / 180
     qp = k * d * sqrt(1 + cos(ar)^2 - 2 * cos(th) * cos(ar)); qz = k * d * sin(ar)
     near($c["kd"], KD, 0, "kd"); near($c["qpar"], qp, 0, "qpar"); near($c["qperp"], qz, 0, "qperp"); near($c["D0"], D0, 0, "D0")
-    G1 = qp * qp * g1par + (KD * KD / 4 + qz * qz) * g1perp; G2 = gamma2(KD, qp, qz); G = G1 + PHI * G2
+    phi = $c["phi"]; nphi[phi]++
+    G1 = qp * qp * g1par + (KD * KD / 4 + qz * qz) * g1perp; G2 = gamma2(KD, qp, qz); G = G1 + phi * G2
     near($c["Gamma1"], G1, $c["Gamma1_err"], "Gamma1"); near($c["Gamma2"], G2, $c["Gamma2_err"], "Gamma2")
     near($c["Gamma"], G, $c["Gamma_err"], "Gamma"); near($c["Gamma_s"], G * D0 / (d * d), $c["Gamma_s_err"], "Gamma_s")
     near($c["Gamma1_s"], G1 * D0 / (d * d), $c["Gamma1_err"] * D0 / (d * d), "Gamma1_s")
@@ -66,14 +67,16 @@ ref='
       near($c["qpar_R"], qpr, 0, "qpar_R")
       pp = formfactor(KD, qp, qz); pr = formfactor(KD, qpr, qz)
       near($c["P_P"], pp, 0, "P_P"); near($c["P_R"], pr, 0, "P_R")
-      GR = qpr * qpr * g1par + (KD * KD / 4 + qz * qz) * g1perp + PHI * gamma2(KD, qpr, qz)
+      GR = qpr * qpr * g1par + (KD * KD / 4 + qz * qz) * g1perp + phi * gamma2(KD, qpr, qz)
       near($c["Gamma_R"], GR, $c["Gamma_bc_err"] * 10, "Gamma_R")
       bc = (pp * G + R * pr * GR) / (pp + R * pr)
       near($c["Gamma_bc"], bc, $c["Gamma_bc_err"], "Gamma_bc"); near($c["Gamma_bc_s"], bc * D0 / (d * d), $c["Gamma_bc_s_err"], "Gamma_bc_s")
     }
     rows++
   }
-  END { if (rows != ROWS) { print "rows", rows, "want", ROWS; nbad++ }; exit nbad > 0 }'
+  END { if (rows != ROWS) { print "rows", rows, "want", ROWS; nbad++ }
+    n = split(PHI, want, ","); for (i = 1; i <= n; i++) if (nphi[want[i]] != rows / n) { print "phi", want[i], "rows", nphi[want[i]]; nbad++ }
+    exit nbad > 0 }'
 run_ref() { # ROWS PHI R scene-args...
   local rows=$1 phi=$2 r=$3
   shift 3
@@ -84,6 +87,7 @@ run_ref() { # ROWS PHI R scene-args...
 }
 run_ref 8 0.1 0 --theta 20:160:20 --alpha-r 10
 run_ref 5 0.2 0 --theta 60 --alpha-r 0:20:5
+run_ref 9 0,0.1,0.2 0 --theta 40 --alpha-r 5,15,25
 run_ref 6 0.1 0.072 --theta 30,90,150 --alpha-r 0,12 --reflectance 0.072
 run_ref 2 0 0.5 --theta 45,120 --alpha-r 25 --reflectance 0.5
 
@@ -96,7 +100,7 @@ check "scene --phi 0.1 --theta 30:150:30 --alpha-r 10 --reflectance 0 --format c
 check "[ \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --reflectance 0.3 --format csv | cols 'qpar P_P Gamma Gamma_s')\" = \
         \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --reflectance 0.3 --format csv | cols 'qpar_R P_R Gamma_bc Gamma_bc_s')\" ]"
 # without --reflectance: no back-reflection columns
-check "[ \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --format csv | head -1)\" = 'theta,alpha_r,kd,qpar,qperp,D0,Gamma1,Gamma2,Gamma,Gamma1_s,Gamma2_s,Gamma_s' ]"
+check "[ \"\$(scene --phi 0.1 --theta 90 --alpha-r 10 --format csv | head -1)\" = 'theta,alpha_r,phi,kd,qpar,qperp,D0,Gamma1,Gamma2,Gamma,Gamma1_s,Gamma2_s,Gamma_s' ]"
 check "scene --phi 0.1 --theta 90 --alpha-r 10 --reflectance 0.072 --format json | grep -q '\"Gamma_bc_s\"'"
 # phi above 0.25: one warning line, the table still printed
 out=$(scene --phi 0.3 --theta 90 --alpha-r 10 --format csv 2>"$tmp/warn"); rc=$?
@@ -114,10 +118,11 @@ G="--lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --temperature 293.15 --viscos
 # critical angle asin(1.33/1.736) = 50.0075 deg
 bad '--alpha-i: incidence angle 45 deg is not beyond the critical angle asin(n2/n1) = 50.0075' $G --alpha-i 45 --radius 100 --theta 90 --alpha-r 10
 bad '--n-glass: 1.3 must exceed --n-solvent' --lambda 632.8 --n-glass 1.3 --n-solvent 1.33 --temperature 293.15 --viscosity 1 --phi 0.1 --alpha-i 70 --radius 100 --theta 90 --alpha-r 10 --db "$db"
-bad '--alpha-i: kd = .* outside the database.s grid /g2/kd \[0.5, 8\]' $G --alpha-i 50.2 --radius 100 --theta 90 --alpha-r 10
-bad '--alpha-i: kd = .* outside' $G --alpha-i 62 --radius 400 --theta 90 --alpha-r 10
-bad '--theta: qpar = .* /h2/qpar \[0.2, 6\]' $G --alpha-i 62 --radius 100 --theta 3 --alpha-r 10
-bad '--alpha-r: qperp = .* /h2/qperp' --lambda 400 --n-glass 1.736 --n-solvent 1.33 --temperature 293.15 --viscosity 1 --phi 0.1 --alpha-i 62 --radius 100 --theta 90 --alpha-r 90 --db "$db"
+bad '--alpha-i: kd = 2 kappa a .*: 0.39643 is outside the stored grid \[0.5, 8\] of /g2/kd' $G --alpha-i 50.2 --radius 100 --theta 90 --alpha-r 10
+# 4 x the kd of a = 100 nm (3.02621); k0 n2 d = 2 pi 1.33/400 nm x 200 nm = 4.17832 at alpha_r = 90
+bad '--alpha-i: kd = 2 kappa a .*: 12.1049 is outside' $G --alpha-i 62 --radius 400 --theta 90 --alpha-r 10
+bad '--theta: qpar = Q_par d: 0.142967 is outside the stored grid \[0.2, 6\] of /h2/qpar' $G --alpha-i 62 --radius 100 --theta 3 --alpha-r 10
+bad '--alpha-r: qperp = Q_perp d: 4.17832 is outside the stored grid \[-3, 3\] of /h2/qperp' --lambda 400 --n-glass 1.736 --n-solvent 1.33 --temperature 293.15 --viscosity 1 --phi 0.1 --alpha-i 62 --radius 100 --theta 90 --alpha-r 90 --db "$db"
 bad '--db: .*has no /h2' $LAB --phi 0.1 --theta 90 --alpha-r 10 --db "$2/tables/ewdls.h5"
 bad '--db' $LAB --phi 0.1 --theta 90 --alpha-r 10 --db /nonexistent.h5
 A="--theta 90 --alpha-r 10 --db $db"
