@@ -427,6 +427,7 @@ static void test_loading(const char *fixture, const char *slice) {
   s = ewdls_gamma_eval_dist(t, 2.0, 1.0, 1.0, &d);
   EWDLS_CHECK(s == EWDLS_EINVAL && strstr(ewdls_status_message(), "/h2"), "dist without DIST: %s",
               ewdls_status_message());
+  ewdls_gamma_table_free(t);
   EWDLS_CHECK(ewdls_gamma_table_load(db, 0, &t) == EWDLS_EINVAL && ewdls_gamma_table_load(db, 8, &t) == EWDLS_EINVAL,
               "bad flags");
   ewdls_db_close(db);
