@@ -107,7 +107,7 @@ foreach(t ${CLI_TESTS})
 endforeach()
 # Regenerating Table 1 runs the pair solver ~10^5 times: too slow for the sanitizer
 # build, which skips the label "slow" (Makefile, target sanitize).
-foreach(t cli_table1_regen cli_resume)
+foreach(t cli_table1_regen cli_resume cli_shards)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES LABELS slow)
   endif()

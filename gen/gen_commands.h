@@ -4,4 +4,5 @@
 int gen_cmd_mobility(int argc, char **argv);
 int gen_cmd_build(int argc, char **argv);
 int gen_cmd_diff(int argc, char **argv);
+int gen_cmd_merge(int argc, char **argv);
 #endif
