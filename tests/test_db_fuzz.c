@@ -13,16 +13,21 @@
  * failure, not the end of the test, and HDF5's leak on corrupted object headers
  * (HDFGroup/hdf5#6386) stays there.
  *
- * `test_db_fuzz --make DIR` only writes the damaged files into DIR (schema.h5,
- * noschema.h5, truncated.h5, chunk.h5, noself.h5, text.h5) for tests/cli/bad_db.sh.
+ * The same for the gamma reader (src/gamma: /g2 and /h2) on the synthetic database of
+ * ewdls_test_synthetic.h: without /h2, a flipped /h2 chunk, 100 seeded corruptions.
+ *
+ * `test_db_fuzz --make DIR` only writes the damaged files into DIR (make_bad_files)
+ * for tests/cli/bad_db.sh.
  */
 #define _POSIX_C_SOURCE 200809L
 
 #include "ewdls_db.h"
 #include "ewdls_g2.h"
+#include "ewdls_gamma.h"
 #include "ewdls_status.h"
 #include "ewdls_test.h"
 #include "ewdls_test_files.h"
+#include "ewdls_test_synthetic.h"
 
 #include <stdint.h>
 #include <string.h>
@@ -60,9 +65,29 @@ static int query_read(const char *p, double out[2 * NPROBE]) {
   return s;
 }
 
-/* The damaged copies used here and by tests/cli/bad_db.sh.  0 on success. */
+/* A copy of buf (the file src, n bytes) with one byte flipped in the middle of the
+ * first chunk of dataset ds: the metadata is intact (open succeeds), Fletcher-32 must
+ * reject the read of ds. */
+static int flip_in_chunk(const char *src, const unsigned char *buf, size_t n, const char *ds, const char *out) {
+  haddr_t addr = 0;
+  hsize_t size = 0;
+  unsigned char *copy = malloc(n);
+  int rc = -1;
+  if (copy && chunks_of(src, ds, &addr, &size, 1) == 1 && addr + size <= n) {
+    memcpy(copy, buf, n);
+    copy[addr + size / 2] ^= 0x5a;
+    rc = write_bytes(out, copy, n);
+  }
+  free(copy);
+  return rc;
+}
+
+/* The damaged copies used here and by tests/cli/bad_db.sh: of the shipped database
+ * (schema.h5, noschema.h5, truncated.h5, noself.h5, chunk.h5, text.h5) and of the
+ * synthetic /h2 database of ewdls_test_synthetic.h (syn.h5 intact, noh2.h5 without
+ * /h2, h2chunk.h5 with a flipped byte in /h2/H_par).  0 on success. */
 static int make_bad_files(const char *dir, const unsigned char *buf, size_t n) {
-  char p[512];
+  char p[512], syn[512];
   int rc = 0;
 #define PATH(name) (snprintf(p, sizeof p, "%s/%s", dir, name), p)
   rc |= write_bytes(PATH("schema.h5"), buf, n) || set_schema_version(p, EWDLS_DB_SCHEMA_VERSION + 1, 0);
@@ -70,19 +95,16 @@ static int make_bad_files(const char *dir, const unsigned char *buf, size_t n) {
   rc |= write_bytes(PATH("truncated.h5"), buf, n / 2);
   rc |= write_bytes(PATH("noself.h5"), buf, n) || delete_link(p, "/self");
   rc |= write_bytes(PATH("text.h5"), (const unsigned char *)"not HDF5\n", 9);
-  /* one byte flipped in the middle of the first chunk of /self/Delta_par: the
-   * metadata is intact (open succeeds), Fletcher-32 must reject the read */
-  haddr_t addr = 0;
-  hsize_t size = 0;
-  unsigned char *copy = malloc(n);
-  if (!copy || chunks_of(SHIPPED, "/self/Delta_par", &addr, &size, 1) != 1 || addr + size > n) {
-    free(copy);
-    return -1;
+  rc |= flip_in_chunk(SHIPPED, buf, n, "/self/Delta_par", PATH("chunk.h5"));
+  snprintf(syn, sizeof syn, "%s/syn.h5", dir);
+  unsigned char *sbuf = NULL;
+  size_t sn = 0;
+  rc |= write_synthetic(syn, &GRID_TEST) || read_bytes(syn, &sbuf, &sn);
+  if (sbuf) {
+    rc |= write_bytes(PATH("noh2.h5"), sbuf, sn) || delete_link(p, "/h2");
+    rc |= flip_in_chunk(syn, sbuf, sn, "/h2/H_par", PATH("h2chunk.h5"));
   }
-  memcpy(copy, buf, n);
-  copy[addr + size / 2] ^= 0x5a;
-  rc |= write_bytes(PATH("chunk.h5"), copy, n);
-  free(copy);
+  free(sbuf);
 #undef PATH
   return rc;
 }
@@ -212,6 +234,138 @@ static void test_fuzz(const char *dir, const double pristine[2 * NPROBE]) {
   free(buf);
 }
 
+/* ---- the gamma reader (src/gamma: /g2 and /h2) on the synthetic database ---- */
+
+/* What `ewdls-query gamma` / `scene` read: the tables of ewdls_gamma_table_load and the
+ * distinct parts at probe points (NGQ values); with_self also G2 at kd = 1 (+ 2 values;
+ * that evaluation computes G1 directly, 46 ms, so the fuzz loop asks for it only in a
+ * quarter of the cases). */
+enum { NGPT = 3, NGQ = EWDLS_GAMMA_NQ * NGPT, NG = NGQ + 2 };
+static const double GPT[NGPT][3] = {{0.6, 0.3, 0.1}, {3.026, 1.9, 0.7}, {7.5, 5.9, 2.9}}; /* kd, qpar, qperp */
+
+static int gamma_read(const char *p, int with_self, double out[NG]) {
+  ewdls_db *db = NULL;
+  ewdls_gamma_table *t = NULL;
+  int s = ewdls_db_open(p, &db);
+  if (!s) s = ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL, &t);
+  for (int q = 0; q < EWDLS_GAMMA_NQ && !s; q++)
+    for (int k = 0; k < NGPT && !s; k++)
+      s = ewdls_gamma_dist_scaled(t, (ewdls_gamma_quantity)q, GPT[k][0], GPT[k][1], GPT[k][2], &out[q * NGPT + k]);
+  ewdls_gamma_self self;
+  out[NGQ] = out[NGQ + 1] = 0.0;
+  if (!s && with_self && !(s = ewdls_gamma_eval_self(t, 1.0, &self)))
+    out[NGQ] = self.g2_par.val, out[NGQ + 1] = self.g2_perp.val;
+  ewdls_gamma_table_free(t);
+  ewdls_db_close(db);
+  return s;
+}
+
+static void test_gamma_files(const char *dir) {
+  char p[512];
+  double out[NG];
+  snprintf(p, sizeof p, "%s/syn.h5", dir);
+  EWDLS_CHECK(gamma_read(p, 1, out) == 0, "syn.h5 reads: %s", ewdls_status_message());
+  EWDLS_CHECK_ABS(out[NGQ], SYN_G2_PAR, 1e-12, "syn.h5: G2_par");
+  const struct {
+    const char *file;
+    int want;
+    const char *words;
+  } cases[] = {{"noh2.h5", EWDLS_EFORMAT, "/h2/kd"}, {"h2chunk.h5", EWDLS_EFORMAT, "checksum"}};
+  for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+    snprintf(p, sizeof p, "%s/%s", dir, cases[i].file);
+    int s = gamma_read(p, 0, out);
+    EWDLS_CHECK(s == cases[i].want && strstr(ewdls_status_message(), cases[i].words) &&
+                    !strchr(ewdls_status_message(), '\n'),
+                "%s: status %d (want %d), message '%s' (want '%s')", cases[i].file, s, cases[i].want,
+                ewdls_status_message(), cases[i].words);
+  }
+  /* the shipped database has /g2 but (so far) no /h2: SELF loads, ALL names what is missing */
+  ewdls_db *db = NULL;
+  ewdls_gamma_table *t = NULL;
+  EWDLS_CHECK(ewdls_db_open(SHIPPED, &db) == 0 && ewdls_gamma_table_load(db, EWDLS_GAMMA_SELF, &t) == 0,
+              "shipped: /g2 loads: %s", ewdls_status_message());
+  ewdls_gamma_table_free(t);
+  t = NULL;
+  if (!ewdls_db_has(db, "/h2"))
+    EWDLS_CHECK(ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL, &t) == EWDLS_EFORMAT && !t &&
+                    strstr(ewdls_status_message(), "/h2/kd"),
+                "shipped without /h2: %s", ewdls_status_message());
+  ewdls_gamma_table_free(t);
+  ewdls_db_close(db);
+}
+
+typedef struct {
+  const char *path;
+  const double *pristine;
+  int with_self;
+} gamma_arg;
+
+static int gamma_fuzz_read(void *arg) {
+  const gamma_arg *g = arg;
+  double out[NG];
+  int s = gamma_read(g->path, g->with_self, out);
+  int same = !s && memcmp(out, g->pristine, (g->with_self ? NG : NGQ) * sizeof *out) == 0;
+  return (s & 63) * 2 + same;
+}
+
+/* Seeded single-byte corruptions of the synthetic database, half of them inside the
+ * chunks of /g2 and /h2: a status or exactly the pristine numbers. */
+static void test_gamma_fuzz(const char *dir) {
+  char src[512], q[512];
+  snprintf(src, sizeof src, "%s/syn.h5", dir);
+  snprintf(q, sizeof q, "%s/gfuzz.h5", dir);
+  double pristine[NG];
+  unsigned char *buf = NULL;
+  size_t n = 0;
+  if (gamma_read(src, 1, pristine) != 0 || read_bytes(src, &buf, &n) != 0) {
+    EWDLS_CHECK(0, "synthetic database for the gamma fuzz: %s", ewdls_status_message());
+    free(buf);
+    return;
+  }
+  static const char *const ds[] = {"/g2/kd", "/g2/G2_par", "/g2/G2_perp", "/h2/kd", "/h2/qperp", "/h2/qpar",
+                                   "/h2/H_par", "/h2/H_perp", "/h2/H_I", "/h2/H_R", "/h2/S2_dist", "/h2/H_par_err",
+                                   "/h2/S2_dist_err"};
+  enum { MAXCH = 64 };
+  haddr_t addr[MAXCH];
+  hsize_t size[MAXCH];
+  int nch = 0;
+  for (size_t i = 0; i < sizeof ds / sizeof *ds; i++) nch += chunks_of(src, ds[i], addr + nch, size + nch, MAXCH - nch);
+  uint64_t state = 0x9e3779b97f4a7c15u; /* xorshift64*, fixed seed */
+  int iterations = 100, detected = 0, intact = 0;
+  const char *env = getenv("EWDLS_DB_FUZZ");
+  if (env && atoi(env) > 0) iterations = atoi(env);
+  for (int k = 0; k < iterations && nch > 0; k++) {
+    state ^= state >> 12, state ^= state << 25, state ^= state >> 27;
+    const uint64_t r = state * 0x2545f4914f6cdd1du;
+    size_t off = (size_t)(r % n);
+    if (k % 2) {
+      const int c = (int)((r >> 20) % (uint64_t)nch);
+      off = (size_t)(addr[c] + (r >> 40) % size[c]);
+    }
+    const unsigned char flip = (unsigned char)(1 + (r >> 32) % 255);
+    buf[off] ^= flip;
+    write_bytes(q, buf, n);
+    buf[off] ^= flip;
+    gamma_arg arg = {q, pristine, k % 4 == 3};
+    const int code = run_in_child(gamma_fuzz_read, &arg), s = code / 2;
+    if (code < 0)
+      EWDLS_CHECK(0, "gamma fuzz %d: byte %zu ^ 0x%02x: reader crashed (code %d)", k, off, flip, code);
+    else if (s == EWDLS_SUCCESS && !(code % 2))
+      EWDLS_CHECK(0, "gamma fuzz %d: byte %zu ^ 0x%02x: wrong numbers without an error", k, off, flip);
+    else if (s != EWDLS_SUCCESS && s != EWDLS_EFORMAT && s != EWDLS_EIO && s != EWDLS_EINVAL)
+      EWDLS_CHECK(0, "gamma fuzz %d: byte %zu ^ 0x%02x: unexpected status %d", k, off, flip, s);
+    else if (s == EWDLS_SUCCESS)
+      intact++;
+    else
+      detected++;
+  }
+  EWDLS_CHECK(detected >= iterations / 2, "gamma fuzz: only %d of %d detected", detected, iterations);
+  if (getenv("EWDLS_TEST_VERBOSE"))
+    fprintf(stderr, "gamma fuzz: %zu bytes, %d detected, %d harmless\n", n, detected, intact);
+  unlink(q);
+  free(buf);
+}
+
 int main(int argc, char **argv) {
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* the raw-HDF5 helpers must not print */
   unsigned char *buf = NULL;
@@ -239,7 +393,10 @@ int main(int argc, char **argv) {
   free(buf);
   test_bad_files(dir);
   test_fuzz(dir, pristine);
-  static const char *const made[] = {"schema.h5", "noschema.h5", "truncated.h5", "noself.h5", "text.h5", "chunk.h5"};
+  test_gamma_files(dir);
+  test_gamma_fuzz(dir);
+  static const char *const made[] = {"schema.h5", "noschema.h5", "truncated.h5", "noself.h5", "text.h5",
+                                     "chunk.h5",  "syn.h5",      "noh2.h5",      "h2chunk.h5"};
   for (size_t i = 0; i < sizeof made / sizeof *made; i++) {
     char p[512];
     snprintf(p, sizeof p, "%s/%s", dir, made[i]);

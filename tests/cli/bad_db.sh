@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ewdls-query on damaged databases (written by `test_db_fuzz --make`: copies of the
 # shipped tables/ewdls.h5 with another schema_version, none, truncated, not HDF5, a
-# flipped byte in a /self data chunk, /self deleted).  A subcommand that needs the
+# flipped byte in a /self data chunk, /self deleted; the synthetic /h2 database of
+# tests/ewdls_test_synthetic.h intact, without /h2 and with a flipped /h2 chunk).  A subcommand that needs the
 # damaged part exits 2 with one line on stderr naming the database or the missing
 # dataset, and prints nothing on stdout.  s2 (computed directly) and info (metadata
 # only) do not read /self: on chunk.h5 and noself.h5 they succeed (docs/query.md).
@@ -63,6 +64,19 @@ expect_fail noself.h5 '/self' "${G[@]}"
 expect_fail noself.h5 '/self' "${DSB[@]}"
 expect_ok noself.h5 "${S2[@]}"
 expect_ok noself.h5 info
+# the gamma tables: gamma and scene need /g2 and /h2
+GA=(gamma --kd 1 --qperp 1 --qpar 2,3 --phi 0.1)
+SC=(scene --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15
+  --viscosity 1.0016 --phi 0.1 --theta 90 --alpha-r 10)
+expect_ok syn.h5 "${GA[@]}"
+expect_ok syn.h5 "${SC[@]}"
+for cmd in GA SC; do
+  eval "args=(\"\${$cmd[@]}\")"
+  expect_fail noh2.h5 '/h2/kd' "${args[@]}"
+  expect_fail h2chunk.h5 'checksum' "${args[@]}"
+  expect_fail schema.h5 'schema version 2' "${args[@]}"
+  expect_fail truncated.h5 "$tmp/truncated.h5" "${args[@]}"
+done
 check_info=$("$q" info --db "$tmp/noself.h5" 2>/dev/null | grep -c '/self/' || true)
 if [ "$check_info" -eq 0 ]; then ok; else ko "info lists /self in noself.h5"; fi
 finish
