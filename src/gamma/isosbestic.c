@@ -135,7 +135,7 @@ int ewdls_gamma_isosbestic(const ewdls_gamma_table *t, double kd, ewdls_gamma_sc
     goto done;
   }
   if (fmax_abs == 0) {
-    out->note = "identically zero on the grid";
+    out->note = "identically zero along the scan";
     goto done;
   }
   /* First structure peak: first local maximum of the distinct part with a positive value
