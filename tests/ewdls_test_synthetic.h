@@ -35,10 +35,10 @@
  * (tests/bench/bench_query.sh). */
 typedef struct {
   int nk, np, nq;
-  double kd0, kd_step_log10, dqz, dqp;
+  double kd0, kd_step_log10, dqz, qp0, dqp;
 } syn_grid;
-#define GRID_TEST ((const syn_grid){9, 13, 30, 0.5, 0.150514997831990598, 0.25, 0.2}) /* log10(2)/2 */
-#define GRID_SHIPPED ((const syn_grid){21, 51, 199, 0.1, 0.1, 0.2, 0.1})
+#define GRID_TEST ((const syn_grid){9, 13, 30, 0.5, 0.150514997831990598, 0.25, 0.2, 0.2}) /* log10(2)/2 */
+#define GRID_SHIPPED ((const syn_grid){21, 51, 199, 0.1, 0.1, 0.2, 0.2, 0.1})
 
 static inline double syn_hpar(double kd, double qp, double qz) { return (void)kd, (void)qz, -0.3 + 0.04 * qp; }
 static inline double syn_hperp(double kd, double qp, double qz) { return (void)kd, (void)qp, -0.2 + 0.01 * qz * qz; }
@@ -61,7 +61,7 @@ static inline int write_synthetic(const char *path, const syn_grid *gr) {
   for (int i = 0; !s && i < nk; i++)
     kd[i] = gr->kd0 * pow(10.0, gr->kd_step_log10 * i), g2p[i] = SYN_G2_PAR, g2z[i] = SYN_G2_PERP;
   for (int i = 0; !s && i < np; i++) qz[i] = gr->dqz * i;
-  for (int i = 0; !s && i < nq; i++) qp[i] = gr->dqp * (i + 1);
+  for (int i = 0; !s && i < nq; i++) qp[i] = gr->qp0 + gr->dqp * i;
   for (size_t k = 0; !s && k < n3; k++) e[k] = SYN_ERR;
   if (!s) s = ewdls_db_writer_set_provenance(w, "test_scene", "0", "synthetic", "{\"synthetic\": true}");
   if (!s) s = ewdls_db_writer_put_axis(w, "/g2/kd", nk, kd, "1", "kappa d");

@@ -76,6 +76,9 @@ if [ -n "$h2db" ]; then
     cases+=("gamma|10|$h2db|$q gamma --kd 1 --qperp 1 --qpar 1:5.5:0.5 --phi 0.1 --db $h2db"
       "gamma|10000|$h2db|$q gamma --kd 1 --qperp 1 --qpar 0.2:5.1998:0.0005 --phi 0.1 --db $h2db")
   fi
+  # s2 takes S2_dist from /h2 when the database has it (query/cmd_s2.c)
+  cases+=("s2 (/h2)|10|$h2db|$q s2 --kd 1 --qperp 1 --qpar 1:10:1 --db $h2db"
+    "s2 (/h2)|10000|$h2db|$q s2 --kd 1 --qperp 1 --qpar 0.2:19.998:0.00198 --db $h2db")
   cases+=("scene|10|$h2db|$q scene $LAB --theta 30:120:10 --alpha-r 10 --db $h2db"
     "scene|10000|$h2db|$q scene $LAB --theta 20.008:100:0.008 --alpha-r 10 --db $h2db")
 fi
@@ -98,11 +101,11 @@ done
 
 echo
 echo "requirements (10 points <= 5 x h5dump -A; 10000 points <= 3 x 10 points):"
-for name in g "dsb --kd" s2 gamma scene; do
+for name in g "dsb --kd" s2 "s2 (/h2)" gamma scene; do
   t10=${ms["$name|10"]:-}
-  [ -z "$t10" ] && continue
+  case "$t10" in "" | FAILED) continue ;; esac
   awk -v n="$name" -v t="$t10" -v r="$ref" 'BEGIN { printf "  %-10s 10 points: %6.1fx h5dump -A  %s\n", n, t / r, t <= 5 * r ? "ok" : "SLOW" }'
   t1e4=${ms["$name|10000"]:-}
-  [ -z "$t1e4" ] && continue
+  case "$t1e4" in "" | FAILED) continue ;; esac
   awk -v n="$name" -v t="$t1e4" -v r="$t10" 'BEGIN { printf "  %-10s 10000 points: %6.1fx 10 points  %s\n", n, t / r, t <= 3 * r ? "ok" : "SLOW" }'
 done
