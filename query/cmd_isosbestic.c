@@ -194,7 +194,7 @@ int query_cmd_isosbestic(int argc, char **argv) {
   for (int q = 0; q < EWDLS_GAMMA_NQ; q++)
     if ((s = ewdls_gamma_isosbestic(gt, kd, scan, fixed, q, &x.c[q]))) goto fail;
   if (plot && (s = plot_normalised(plot, gt, kd, scan, fixed, phi, &x))) goto fail;
-  query_phi_warn(PROG, phi_max);
+  if (plot) query_phi_warn(PROG, phi_max); /* phi only shapes the picture */
   if ((s = print_crossings(stdout, &x, qperp ? "qpar" : "qperp", fmt))) goto fail;
   goto done;
 fail:
