@@ -43,7 +43,7 @@ S2=(s2 --kd 1 --qperp 1 --qpar 2,4)
 DSB=(dsb --phi 0.1 --kd 1)
 for f in schema.h5 noschema.h5 truncated.h5 text.h5; do
   case $f in
-    schema.h5) word='schema version 2' ;;
+    schema.h5) word='has schema version' ;;
     noschema.h5) word='schema_version' ;;
     *) word="$tmp/$f" ;;
   esac
@@ -74,7 +74,7 @@ for cmd in GA SC; do
   eval "args=(\"\${$cmd[@]}\")"
   expect_fail noh2.h5 '/h2/kd' "${args[@]}"
   expect_fail h2chunk.h5 'checksum' "${args[@]}"
-  expect_fail schema.h5 'schema version 2' "${args[@]}"
+  expect_fail schema.h5 'has schema version' "${args[@]}"
   expect_fail truncated.h5 "$tmp/truncated.h5" "${args[@]}"
 done
 check_info=$("$q" info --db "$tmp/noself.h5" 2>/dev/null | grep -c '/self/' || true)
