@@ -171,6 +171,12 @@ int query_cmd_scene(int argc, char **argv) {
     goto fail;
   }
   const double rate = d0 / (d * d); /* 1 D0/d^2 in 1/s (eq. 4) */
+  if (!(isfinite(d0) && d0 > 0 && isfinite(rate))) {
+    s = ewdls_status_set(EWDLS_EINVAL,
+                         "--viscosity: D0 = k_B T/(6 pi eta a) = %g m^2/s (1 D0/d^2 = %g 1/s) is not a finite positive "
+                         "rate (check --temperature, --viscosity, --radius)", d0, rate);
+    goto fail;
+  }
   for (size_t i = 0; i < nth; i++)
     for (size_t j = 0; j < nar; j++) {
       double qpar, qperp, qpar_r = 0.0, pp = 0.0, pr = 0.0;
