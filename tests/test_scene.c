@@ -59,7 +59,8 @@ static void test_backreflection(void) {
                   ewdls_experiment_form_factor(3.0, qpr * 2e-7, qzr * 2e-7, &pr) == 0 && pp == pr,
               "theta = 90 deg: P_R = P_P");
   EWDLS_CHECK(ewdls_experiment_backreflection(pp, 21.5, 0.072, pr, 21.5, &g) == 0, "mix");
-  EWDLS_CHECK_REL(g, 21.5, 4e-16, "theta = 90 deg: identity (one rounding of a weighted mean)");
+  /* P Gamma + R P Gamma over P + R P: about six roundings of at most 2^-53 = 1.1e-16 */
+  EWDLS_CHECK_REL(g, 21.5, 1e-15, "theta = 90 deg: identity");
   /* weights: R = 1 and equal P give the plain mean */
   EWDLS_CHECK(ewdls_experiment_backreflection(0.5, 10.0, 1.0, 0.5, 20.0, &g) == 0 && g == 15.0, "R = 1: mean");
 }
