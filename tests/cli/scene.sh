@@ -130,26 +130,25 @@ bad '--viscosity: D0 = .* is not a finite positive' --lambda 632.8 --n-glass 1.7
   --temperature 1e300 --viscosity 1e-300 --phi 0.1 --theta 90 --alpha-r 10 --db "$db"
 A="--theta 90 --alpha-r 10 --db $db"
 bad '--lambda: given more than once' $G --lambda -1 --alpha-i 62 --radius 100 $A
+# without OPT: the full valid option set minus OPT and its value, into the array `new`
+without() {
+  local drop=$1
+  set -- --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15 \
+    --viscosity 1.0016 --phi 0.1 --theta 90 --alpha-r 10 --db "$db"
+  new=()
+  while [ $# -gt 0 ]; do
+    if [ "$1" = "$drop" ]; then shift 2; else new+=("$1"); shift; fi
+  done
+}
 for args in "--lambda -1" "--lambda 0" "--lambda abc" "--radius 0" "--temperature -3" "--viscosity nan" "--phi 0.5" \
   "--phi -0.1" "--reflectance 1.5" "--reflectance -0.1" "--theta 181" "--theta -1" "--alpha-r 91" "--alpha-i 90" \
   "--format xml" "--bogus 1" "--phi"; do
   opt=${args%% *}
-  set -- --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15 \
-    --viscosity 1.0016 --phi 0.1 --theta 90 --alpha-r 10 --db "$db"
-  # replace the default of this option by the bad value
-  new=()
-  while [ $# -gt 0 ]; do
-    if [ "$1" = "$opt" ]; then shift 2; else new+=("$1"); shift; fi
-  done
-  bad "$opt" "${new[@]}" $args
+  without "$opt"
+  bad "$opt" "${new[@]}" $args # the bad value replaces the valid one
 done
 for opt in lambda n-glass n-solvent alpha-i theta alpha-r radius temperature viscosity phi; do
-  set -- --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 --temperature 293.15 \
-    --viscosity 1.0016 --phi 0.1 --theta 90 --alpha-r 10 --db "$db"
-  new=()
-  while [ $# -gt 0 ]; do
-    if [ "$1" = "--$opt" ]; then shift 2; else new+=("$1"); shift; fi
-  done
+  without "--$opt"
   bad "--$opt: required" "${new[@]}"
 done
 check "$q scene --help | grep -q 'back-reflection'"
