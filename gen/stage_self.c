@@ -14,7 +14,9 @@ static const stage_self_preset PRESETS[] = {
     {"smoke", 4, {4, 4, 4}, {3, 3, 3}, 4, 2, 2, 2, 10},
     {"draft", 6, {8, 8, 8}, {5, 5, 5}, 10, 3, 7, 4, 24},
     {"standard", 8, {12, 12, 12}, {8, 8, 8}, 14, 6, 13, 7, 40},
-    {"high", 12, {16, 16, 16}, {12, 12, 12}, 18, 8, 20, 10, 56},
+    /* "high": the reference of the error-vs-time study (docs/accuracy.md): order and
+     * rules one step beyond standard, about 6x its cost */
+    {"high", 10, {14, 14, 14}, {10, 10, 10}, 16, 7, 17, 9, 49},
 };
 /* Gap grid (units of a): log-spaced near contact (1e-4 resolves the contact region for
  * kd <= 50; the weight of smaller gaps is < 2.5e-3 and Delta/f is smooth there),
