@@ -38,6 +38,15 @@ static inline int write_bytes(const char *p, const unsigned char *buf, size_t n)
   return (fclose(f) == 0 && put == n) ? 0 : -1;
 }
 
+/* Set byte `off` of an existing file to v in place (a fuzz case on a large copy costs
+ * two one-byte writes instead of rewriting the file). */
+static inline int patch_byte(const char *p, size_t off, unsigned char v) {
+  FILE *f = fopen(p, "r+b");
+  if (!f) return -1;
+  int rc = (fseek(f, (long)off, SEEK_SET) == 0 && fputc(v, f) == v) ? 0 : -1;
+  return (fclose(f) == 0) ? rc : -1;
+}
+
 /* Overwrite (remove = 0) or delete (remove = 1) the root attribute schema_version of an
  * existing file with raw HDF5. */
 static inline int set_schema_version(const char *p, int version, int remove) {

@@ -188,6 +188,7 @@ static void test_fuzz(const char *dir, const double pristine[2 * NPROBE]) {
   EWDLS_CHECK(nch >= NSELF, "chunks of /self found: %d", nch);
   char q[512];
   snprintf(q, sizeof q, "%s/fuzz.h5", dir);
+  EWDLS_CHECK(write_bytes(q, buf, n) == 0, "copy for the fuzz loop"); /* then patched in place */
   uint64_t state = 0x2545f4914f6cdd1du; /* xorshift64*, fixed seed: deterministic */
   int iterations = 200, detected = 0, intact = 0, wrong = 0, crashed = 0, odd = 0;
   const char *env = getenv("EWDLS_DB_FUZZ"); /* EWDLS_DB_FUZZ=N: N cases (longer runs by hand) */
@@ -203,11 +204,10 @@ static void test_fuzz(const char *dir, const double pristine[2 * NPROBE]) {
       off = (size_t)((r >> 20) % (n < METADATA_HEAD ? n : METADATA_HEAD));
     }
     const unsigned char flip = (unsigned char)(1 + (r >> 32) % 255);
-    buf[off] ^= flip;
-    write_bytes(q, buf, n);
-    buf[off] ^= flip;
+    patch_byte(q, off, buf[off] ^ flip);
     fuzz_arg arg = {q, pristine};
     const int code = run_in_child(fuzz_read, &arg);
+    patch_byte(q, off, buf[off]);
     const int s = code / 2;
     if (code < 0) {
       crashed++;
@@ -330,6 +330,7 @@ static void test_gamma_fuzz(const char *dir) {
   hsize_t size[MAXCH];
   int nch = 0;
   for (size_t i = 0; i < sizeof ds / sizeof *ds; i++) nch += chunks_of(src, ds[i], addr + nch, size + nch, MAXCH - nch);
+  EWDLS_CHECK(write_bytes(q, buf, n) == 0, "copy for the gamma fuzz loop"); /* then patched in place */
   uint64_t state = 0x9e3779b97f4a7c15u; /* xorshift64*, fixed seed */
   int iterations = 100, detected = 0, intact = 0;
   const char *env = getenv("EWDLS_DB_FUZZ");
@@ -343,11 +344,10 @@ static void test_gamma_fuzz(const char *dir) {
       off = (size_t)(addr[c] + (r >> 40) % size[c]);
     }
     const unsigned char flip = (unsigned char)(1 + (r >> 32) % 255);
-    buf[off] ^= flip;
-    write_bytes(q, buf, n);
-    buf[off] ^= flip;
+    patch_byte(q, off, buf[off] ^ flip);
     gamma_arg arg = {q, pristine, k % 4 == 3};
     const int code = run_in_child(gamma_fuzz_read, &arg), s = code / 2;
+    patch_byte(q, off, buf[off]);
     if (code < 0)
       EWDLS_CHECK(0, "gamma fuzz %d: byte %zu ^ 0x%02x: reader crashed (code %d)", k, off, flip, code);
     else if (s == EWDLS_SUCCESS && !(code % 2))

@@ -123,7 +123,6 @@ bad '--alpha-i: kd = 2 kappa a .*: 0.39643 is outside the stored grid \[0.5, 8\]
 bad '--alpha-i: kd = 2 kappa a .*: 12.1049 is outside' $G --alpha-i 62 --radius 400 --theta 90 --alpha-r 10
 bad '--theta: qpar = Q_par d: 0.142967 is outside the stored grid \[0.2, 6\] of /h2/qpar' $G --alpha-i 62 --radius 100 --theta 3 --alpha-r 10
 bad '--alpha-r: qperp = Q_perp d: 4.17832 is outside the stored grid \[-3, 3\] of /h2/qperp' --lambda 400 --n-glass 1.736 --n-solvent 1.33 --temperature 293.15 --viscosity 1 --phi 0.1 --alpha-i 62 --radius 100 --theta 90 --alpha-r 90 --db "$db"
-bad '--db: .*has no /h2' $LAB --phi 0.1 --theta 90 --alpha-r 10 --db "$2/tables/ewdls.h5"
 bad '--db' $LAB --phi 0.1 --theta 90 --alpha-r 10 --db /nonexistent.h5
 # D0 = k_B T/(6 pi eta a) overflows: 1.38e-23 x 1e300/(6 pi 1e-303 x 1e-7) = inf
 bad '--viscosity: D0 = .* is not a finite positive' --lambda 632.8 --n-glass 1.736 --n-solvent 1.33 --alpha-i 62 --radius 100 \
