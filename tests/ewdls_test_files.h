@@ -90,6 +90,19 @@ static inline int chunks_of(const char *p, const char *ds, haddr_t *addr, hsize_
   return k;
 }
 
+/* File offset and size of the object header of `path` ("/" for the root group). */
+static inline int object_header(const char *p, const char *path, haddr_t *addr, hsize_t *size) {
+  hid_t f = H5Fopen(p, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return -1;
+  hid_t o = H5Oopen(f, path, H5P_DEFAULT);
+  H5O_info_t info;
+  int rc = (o >= 0 && H5Oget_info2(o, &info, H5O_INFO_BASIC | H5O_INFO_HDR) >= 0) ? 0 : -1;
+  if (!rc) *addr = info.addr, *size = info.hdr.space.total;
+  if (o >= 0) H5Oclose(o);
+  H5Fclose(f);
+  return rc;
+}
+
 /* fn(arg) (a result >= 0) in a forked child, so that a crash is reported as a failure
  * instead of ending the test, and so that HDF5's own leaks on corrupted object headers
  * (HDF5 1.10 loses the continuation-message list, HDFGroup/hdf5#6386, and then prints

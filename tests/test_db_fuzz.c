@@ -83,7 +83,7 @@ static int flip_in_chunk(const char *src, const unsigned char *buf, size_t n, co
 }
 
 /* The damaged copies used here and by tests/cli/bad_db.sh: of the shipped database
- * (schema.h5, noschema.h5, truncated.h5, noself.h5, chunk.h5, text.h5) and of the
+ * (schema.h5, noschema.h5, truncated.h5, noself.h5, chunk.h5, roothdr.h5, text.h5) and of the
  * synthetic /h2 database of ewdls_test_synthetic.h (syn.h5 intact, noh2.h5 without
  * /h2, h2chunk.h5 with a flipped byte in /h2/H_par).  0 on success. */
 static int make_bad_files(const char *dir, const unsigned char *buf, size_t n) {
@@ -96,6 +96,18 @@ static int make_bad_files(const char *dir, const unsigned char *buf, size_t n) {
   rc |= write_bytes(PATH("noself.h5"), buf, n) || delete_link(p, "/self");
   rc |= write_bytes(PATH("text.h5"), (const unsigned char *)"not HDF5\n", 9);
   rc |= flip_in_chunk(SHIPPED, buf, n, "/self/Delta_par", PATH("chunk.h5"));
+  /* a flipped byte in the middle of the root group's object header (checksummed) */
+  haddr_t raddr = 0;
+  hsize_t rsize = 0;
+  unsigned char *copy = malloc(n);
+  if (copy && object_header(SHIPPED, "/", &raddr, &rsize) == 0 && raddr + rsize <= n) {
+    memcpy(copy, buf, n);
+    copy[raddr + rsize / 2] ^= 0x5a;
+    rc |= write_bytes(PATH("roothdr.h5"), copy, n);
+  } else {
+    rc = -1;
+  }
+  free(copy);
   snprintf(syn, sizeof syn, "%s/syn.h5", dir);
   unsigned char *sbuf = NULL;
   size_t sn = 0;
@@ -109,7 +121,20 @@ static int make_bad_files(const char *dir, const unsigned char *buf, size_t n) {
   return rc;
 }
 
+/* A case run in a child by run_in_child: the file and the pristine numbers. */
+typedef struct {
+  const char *path;
+  const double *pristine;
+} fuzz_arg;
+
+/* The status of query_read (for a file whose damage is known in advance). */
+static int status_of_read(void *arg) {
+  double out[2 * NPROBE];
+  return query_read(((const fuzz_arg *)arg)->path, out);
+}
+
 static void test_bad_files(const char *dir) {
+  char p0[512];
   static const struct {
     const char *file;
     int want;          /* status of query_read */
@@ -130,6 +155,11 @@ static void test_bad_files(const char *dir) {
                 cases[i].file, ewdls_status_message(), cases[i].words);
     EWDLS_CHECK(strchr(ewdls_status_message(), '\n') == NULL, "%s: one-line message", cases[i].file);
   }
+  /* a damaged root group header: EFORMAT, in a child (HDF5 leaks there, hdf5#6386) */
+  snprintf(p0, sizeof p0, "%s/roothdr.h5", dir);
+  fuzz_arg arg = {p0, NULL};
+  const int code = run_in_child(status_of_read, &arg);
+  EWDLS_CHECK(code == EWDLS_EFORMAT, "roothdr.h5: status %d, want %d", code, EWDLS_EFORMAT);
   /* the chunk flip damages /self/Delta_par only: the rest of the file still reads */
   char p[512];
   snprintf(p, sizeof p, "%s/chunk.h5", dir);
@@ -158,12 +188,7 @@ static void test_bad_files(const char *dir) {
   free(buf);
 }
 
-/* One fuzz case (run in a child by run_in_child): status * 2 + (numbers == pristine). */
-typedef struct {
-  const char *path;
-  const double *pristine;
-} fuzz_arg;
-
+/* One fuzz case: status * 2 + (numbers == pristine). */
 static int fuzz_read(void *arg) {
   const fuzz_arg *f = arg;
   double out[2 * NPROBE];
@@ -396,7 +421,7 @@ int main(int argc, char **argv) {
   test_gamma_files(dir);
   test_gamma_fuzz(dir);
   static const char *const made[] = {"schema.h5", "noschema.h5", "truncated.h5", "noself.h5", "text.h5",
-                                     "chunk.h5",  "syn.h5",      "noh2.h5",      "h2chunk.h5"};
+                                     "chunk.h5",  "syn.h5",      "noh2.h5",      "h2chunk.h5", "roothdr.h5"};
   for (size_t i = 0; i < sizeof made / sizeof *made; i++) {
     char p[512];
     snprintf(p, sizeof p, "%s/%s", dir, made[i]);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ewdls-query on damaged databases (written by `test_db_fuzz --make`: copies of the
 # shipped tables/ewdls.h5 with another schema_version, none, truncated, not HDF5, a
-# flipped byte in a /self data chunk, /self deleted; the synthetic /h2 database of
+# flipped byte in a /self data chunk, one in the root group header, /self deleted; the synthetic /h2 database of
 # tests/ewdls_test_synthetic.h intact, without /h2 and with a flipped /h2 chunk).  A subcommand that needs the
 # damaged part exits 2 with one line on stderr naming the database or the missing
 # dataset, and prints nothing on stdout.  s2 (computed directly) and info (metadata
@@ -76,6 +76,19 @@ for cmd in GA SC; do
   expect_fail h2chunk.h5 'checksum' "${args[@]}"
   expect_fail schema.h5 'has schema version' "${args[@]}"
   expect_fail truncated.h5 "$tmp/truncated.h5" "${args[@]}"
+done
+# a flipped byte in the root group's object header: exit 2, nothing on stdout, the first
+# stderr line is ours; HDF5 1.10 then loses an allocation (HDFGroup/hdf5#6386) and at exit
+# prints "HDF5: infinite loop closing library" plus one line of id types: the known
+# limitation of docs/database.md, so up to two more lines, exactly those, are accepted
+for args in "${G[*]}" "${S2[*]}" info; do
+  out=$("$q" $args --db "$tmp/roothdr.h5" 2>"$tmp/err"); rc=$?
+  if [ $rc -eq 2 ] && [ -z "$out" ] && head -1 "$tmp/err" | grep -q "error: --db: database '$tmp/roothdr.h5': corrupted" &&
+    [ "$(wc -l <"$tmp/err")" -le 3 ] && { [ "$(wc -l <"$tmp/err")" -eq 1 ] || sed -n 2p "$tmp/err" | grep -qx 'HDF5: infinite loop closing library'; }; then
+    ok
+  else
+    ko "roothdr.h5: $args -> exit $rc, stderr '$(head -c 300 "$tmp/err")'"
+  fi
 done
 check_info=$("$q" info --db "$tmp/noself.h5" 2>/dev/null | grep -c '/self/' || true)
 if [ "$check_info" -eq 0 ]; then ok; else ko "info lists /self in noself.h5"; fi
