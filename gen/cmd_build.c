@@ -36,23 +36,28 @@
 
 static const char PROG[] = "ewdls-gen build";
 
-/* Grids of schema v1.  Log grids: POINTS_PER_DECADE per decade (10 resolves the
- * smooth G1(kd) well enough for cubic interpolation to ~1e-6; the error of
- * interpolation is the query issue's to measure). */
+/* Grids of schema v2.  Log grids with POINTS_PER_DECADE per decade (single sphere,
+ * G2: 10 keeps the cubic interpolation of G2 at <= 4e-6, well below its stored errors
+ * of 1e-4, docs/derivations/gamma.md §5), G1_PER_DECADE for /g1 and /structure: at 10
+ * per decade interpolating G1 left 4e-8 .. 6e-7; the error of cubic interpolation falls
+ * like h^4, so 100 per decade brings it to ~1e-11, the size of G1's own quadrature
+ * error, and the query tool can interpolate G1 instead of averaging (46 ms per kd). */
 #define GAP_MIN 1e-8
 #define GAP_MAX 1e4
 #define KD_MIN 1e-3
 #define KD_MAX 1e3
 #define POINTS_PER_DECADE 10
-static double *log_grid(double lo, double hi, size_t *n) {
-  size_t m = (size_t)lround(log10(hi / lo) * POINTS_PER_DECADE) + 1;
+#define G1_PER_DECADE 100
+static double *log_grid_n(double lo, double hi, int per_decade, size_t *n) {
+  size_t m = (size_t)lround(log10(hi / lo) * per_decade) + 1;
   double *g = malloc(m * sizeof *g);
   if (!g) return NULL;
-  for (size_t i = 0; i < m; i++) g[i] = lo * pow(10.0, (double)i / POINTS_PER_DECADE);
+  for (size_t i = 0; i < m; i++) g[i] = lo * pow(10.0, (double)i / per_decade);
   g[m - 1] = hi;
   *n = m;
   return g;
 }
+static double *log_grid(double lo, double hi, size_t *n) { return log_grid_n(lo, hi, POINTS_PER_DECADE, n); }
 
 
 /* ewdls_db_writer_put plus the attribute "max_abs_err" (the largest error estimate
@@ -120,7 +125,7 @@ done:
 
 static int build_g1_and_self(ewdls_db_writer *w) {
   size_t n;
-  double *kd = log_grid(KD_MIN, KD_MAX, &n);
+  double *kd = log_grid_n(KD_MIN, KD_MAX, G1_PER_DECADE, &n);
   double *buf = malloc(8 * n * sizeof *buf);
   ewdls_average_workspace *ws = ewdls_average_workspace_alloc();
   int s = EWDLS_SUCCESS;
@@ -403,7 +408,7 @@ int gen_cmd_build(int argc, char **argv) {
            "\"plan_level\": %d, \"order\": %d}, \"average_epsabs\": %g, \"structure_epsrel\": %g, "
            "\"scene\": \"%s\", \"accuracy\": \"%s\", \"pair_solver\": \"%s\", \"pair_order\": %d, "
            "\"self_rule\": [%d, %d, %d], \"self_rule_coarse\": [%d, %d, %d], \"self_ngap\": %zu}",
-           GAP_MIN, GAP_MAX, POINTS_PER_DECADE, KD_MIN, KD_MAX, POINTS_PER_DECADE, sc.nkd, sc.nqperp, sc.nqpar,
+           GAP_MIN, GAP_MAX, POINTS_PER_DECADE, KD_MIN, KD_MAX, G1_PER_DECADE, sc.nkd, sc.nqperp, sc.nqpar,
            dpreset->plan_level, dpreset->order, EWDLS_AVERAGE_EPSABS, EWDLS_STRUCTURE_EPSREL, sc.name,
            preset->name, EWDLS_PAIR_SOLVER_ID, preset->order, preset->fine.n_contact, preset->fine.n_far,
            preset->fine.n_angle, preset->coarse.n_contact, preset->coarse.n_far, preset->coarse.n_angle,
