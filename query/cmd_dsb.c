@@ -9,6 +9,7 @@
 #include "ewdls_average.h"
 #include "ewdls_experiment.h"
 #include "ewdls_g2.h"
+#include "ewdls_gamma.h"
 #include "query_common.h"
 
 static const char PROG[] = "ewdls-query dsb";
@@ -47,6 +48,7 @@ int query_cmd_dsb(int argc, char **argv) {
   ewdls_cli_table *t = NULL;
   ewdls_average_workspace *w = NULL;
   ewdls_g2_table *g2 = NULL;
+  ewdls_gamma_table *gt = NULL;
   if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
   double phi_max = 0.0; /* phi in [0, 0.5): the fits are quoted up to 0.5 (eq. 9) */
   if ((s = query_phi_list(ewdls_cli_value(opts, nopts, "phi"), &phi, &n, &phi_max))) goto fail;
@@ -58,7 +60,7 @@ int query_cmd_dsb(int argc, char **argv) {
       goto fail;
     }
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  if (kd && (s = query_load_g2_table(db, &g2))) goto fail;
+  if (kd && ((s = query_load_g2_table(db, &g2)) || (s = query_load_self(db, &gt)))) goto fail;
   static const char *const bulk_names[] = {"phi", "Dsb_Abade2011", "Dsb_Riest2015"};
   static const char *const wall_names[] = {
       "kd", "phi", "Dsb_Abade2011", "Dsb_Riest2015", "Ds_perp", "Ds_par", "perp_Abade2011", "par_Abade2011",
@@ -72,7 +74,7 @@ int query_cmd_dsb(int argc, char **argv) {
   }
   for (size_t k = 0; k < (kd ? nk : 1); k++) {
     double g[4] = {0}, ge[4] = {0}; /* G1_perp, G1_par, G2_perp, G2_par */
-    if (kd && (s = query_g_values(g2, kd[k], w, g, ge))) goto fail;
+    if (kd && (s = query_g_fast(gt, g2, kd[k], w, g, ge))) goto fail;
     for (size_t i = 0; i < n; i++) {
       double dsb[2];
       if ((s = ewdls_experiment_dsb(phi[i], EWDLS_DSB_ABADE2011, &dsb[0]))) goto bad_phi;
@@ -108,6 +110,7 @@ fail:
   rc = ewdls_cli_fail(PROG, s);
 done:
   ewdls_g2_table_free(g2);
+  ewdls_gamma_table_free(gt);
   ewdls_average_workspace_free(w);
   ewdls_cli_table_free(t);
   ewdls_db_close(db);

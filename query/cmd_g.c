@@ -5,6 +5,7 @@
 
 #include "ewdls_average.h"
 #include "ewdls_g2.h"
+#include "ewdls_gamma.h"
 #include "query_common.h"
 
 static const char PROG[] = "ewdls-query g";
@@ -23,8 +24,9 @@ int query_cmd_g(int argc, char **argv) {
     const int r = ewdls_cli_begin(argc, argv, PROG, opts, nopts, "ewdls-query g --kd LIST [--errors] [--format FMT] [--db FILE]",
                          "Near-wall self-diffusion <D_s>_kappa/D0 = G1 + phi G2 + O(phi^2) (Liu et al.\n"
                          "2015, Table 1; kd = kappa d, kappa the inverse intensity penetration depth,\n"
-                         "d the diameter).  G1 to 1e-8 absolute; G2 from the database's self-part\n"
-                         "table, with the error estimate stored there (--errors).");
+                         "d the diameter), interpolated from the database's /g1 and /g2 tables (kd\n"
+                         "outside the /g2 grid: averaged directly over the self-part table /self);\n"
+                         "--errors adds the error estimates (stored plus interpolation).");
     if (r >= 0) return r;
   }
   double *kd = NULL;
@@ -33,6 +35,7 @@ int query_cmd_g(int argc, char **argv) {
   ewdls_cli_table *t = NULL;
   ewdls_average_workspace *w = NULL;
   ewdls_g2_table *g2 = NULL;
+  ewdls_gamma_table *gt = NULL;
   if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
   if (!ewdls_cli_value(opts, nopts, "kd")) {
     s = ewdls_status_set(EWDLS_EINVAL, "--kd: required");
@@ -45,7 +48,7 @@ int query_cmd_g(int argc, char **argv) {
       goto fail;
     }
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  if ((s = query_load_g2_table(db, &g2))) goto fail;
+  if ((s = query_load_g2_table(db, &g2)) || (s = query_load_self(db, &gt))) goto fail;
   const char *names[] = {"kd", "G1_perp", "G1_par", "G2_perp", "G2_par",
                          "G1_perp_err", "G1_par_err", "G2_perp_err", "G2_par_err"};
   t = ewdls_cli_table_alloc(errors ? 9 : 5, names);
@@ -56,7 +59,7 @@ int query_cmd_g(int argc, char **argv) {
   }
   for (size_t i = 0; i < n; i++) {
     double v[4], e[4];
-    if ((s = query_g_values(g2, kd[i], w, v, e))) goto fail;
+    if ((s = query_g_fast(gt, g2, kd[i], w, v, e))) goto fail;
     double row[9] = {kd[i], v[0], v[1], v[2], v[3], e[0], e[1], e[2], e[3]};
     if ((s = ewdls_cli_table_add_row(t, row))) goto fail;
   }
@@ -66,6 +69,7 @@ fail:
   rc = ewdls_cli_fail(PROG, s);
 done:
   ewdls_g2_table_free(g2);
+  ewdls_gamma_table_free(gt);
   ewdls_average_workspace_free(w);
   ewdls_cli_table_free(t);
   ewdls_db_close(db);

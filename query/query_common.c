@@ -5,6 +5,7 @@
 
 #include "ewdls_average.h"
 #include "ewdls_g2.h"
+#include "ewdls_gamma.h"
 
 #ifndef EWDLS_DEFAULT_DB
 #define EWDLS_DEFAULT_DB "tables/ewdls.h5"
@@ -56,5 +57,27 @@ int query_g_values(const ewdls_g2_table *t, double kd, ewdls_average_workspace *
   if (s) return s;
   out[0] = a.val, out[1] = b.val, out[2] = c.val, out[3] = d.val;
   err[0] = a.err, err[1] = b.err, err[2] = c.err, err[3] = d.err;
+  return EWDLS_SUCCESS;
+}
+
+int query_load_self(const ewdls_db *db, ewdls_gamma_table **t) {
+  int s = ewdls_gamma_table_load(db, EWDLS_GAMMA_SELF, t);
+  if (s) {
+    char msg[600];
+    snprintf(msg, sizeof msg, "%s", ewdls_status_message());
+    return ewdls_status_set(s, "--db: %s", msg);
+  }
+  return EWDLS_SUCCESS;
+}
+
+int query_g_fast(const ewdls_gamma_table *t, const ewdls_g2_table *g2, double kd, ewdls_average_workspace *w,
+                 double out[4], double err[4]) {
+  ewdls_gamma_self v;
+  if (ewdls_gamma_eval_self(t, kd, &v) != EWDLS_SUCCESS) {
+    ewdls_status_clear(); /* kd outside the /g2 grid: the direct path covers every kd > 0 */
+    return query_g_values(g2, kd, w, out, err);
+  }
+  out[0] = v.g1_perp.val, out[1] = v.g1_par.val, out[2] = v.g2_perp.val, out[3] = v.g2_par.val;
+  err[0] = v.g1_perp.err, err[1] = v.g1_par.err, err[2] = v.g2_perp.err, err[3] = v.g2_par.err;
   return EWDLS_SUCCESS;
 }

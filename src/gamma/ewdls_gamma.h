@@ -20,10 +20,11 @@
  * Where each number comes from (measured on the shipped tables/ewdls.h5, numbers in
  * docs/derivations/gamma.md §5):
  *   - S1, S2_self: closed forms (src/cluster/ewdls_structure.h).
- *   - G1: computed directly (ewdls_average_g1, 46 ms per kd, error ~1e-10): interpolating
- *     /g1 (61 nodes) would give an error estimate ~1e-7, i.e. 10^3-10^4 times the
- *     stored error, so the direct path is kept.  A table caches G1 of the last kd, so
- *     a Q scan at one kd costs one G1 evaluation.
+ *   - G1: interpolated from /g1 (LOG axis) when its error estimate is below 1e-9, as on
+ *     the 100-per-decade grid of schema v2 (~1e-11, the size of G1's own quadrature
+ *     error); otherwise (older, coarser files: ~1e-7 at 10 per decade; kd outside the
+ *     grid) computed directly (ewdls_average_g1, 46 ms per kd).  A table caches G1 of
+ *     the last kd.
  *   - G2: interpolated from /g2 (LOG axis in kd, error estimate <= 4e-6 against stored
  *     errors 1e-4 .. 5e-4: well below), microseconds; the direct path (quadrature over
  *     the /self Delta(z1) table, ewdls_g2_eval) takes 0.3 s per kd.

@@ -27,7 +27,7 @@ static void slice_free(dist_slice *sl);
 
 void ewdls_gamma_table_free(ewdls_gamma_table *t) {
   if (!t) return;
-  for (int c = 0; c < 2; c++) ewdls_interp_plan_free(t->g2[c]);
+  for (int c = 0; c < 2; c++) ewdls_interp_plan_free(t->g2[c]), ewdls_interp_plan_free(t->g1[c]);
   for (int i = 0; i < DIST_N; i++) free(t->val[i]), free(t->err[i]);
   for (size_t j = 0; t->unit && j < t->n[0]; j++) ewdls_interp_plan_free(t->unit[j]);
   free(t->unit);
@@ -63,6 +63,14 @@ static int load_self(const ewdls_db *db, ewdls_gamma_table *t) {
     if (!s) s = ewdls_interp_plan_from_db(db, path[c], &log_kd, &t->g2[c]);
     if (s) return s;
   }
+  /* /g1 as well, when the file has it (G1_INTERP_MAX decides per query whether the
+   * interpolant is used). */
+  static const char *const g1path[2] = {"/g1/G1_par", "/g1/G1_perp"};
+  for (int c = 0; c < 2; c++)
+    if (ewdls_db_has(db, g1path[c])) {
+      int s = ewdls_interp_plan_from_db(db, g1path[c], &log_kd, &t->g1[c]);
+      if (s) return s;
+    }
   if (!(t->avg = ewdls_average_workspace_alloc()) || !(t->cache = calloc(1, sizeof *t->cache)))
     return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the G1 workspace");
   return EWDLS_SUCCESS;
@@ -325,11 +333,30 @@ static ewdls_result add(ewdls_result a, ewdls_result b) {
   return (ewdls_result){v, a.err + b.err + ROUND * (fabs(a.val) + fabs(b.val))};
 }
 
+/* G1 is interpolated from /g1 where the interpolant's error estimate (stored plus
+ * interpolation, src/interp) is below G1_INTERP_MAX: on the 100-per-decade grid of
+ * schema v2 it is ~1e-11, against 1e-4 for the G2 and H2 terms G1 is combined with, so
+ * the direct average (46 ms per kd) is only used for older, coarser files and
+ * outside the grid. */
+#define G1_INTERP_MAX 1e-9
+
+static int g1_interp(const ewdls_gamma_table *t, double kd, ewdls_result *par, ewdls_result *perp) {
+  if (!t->g1[0] || !t->g1[1]) return 0;
+  ewdls_result a, b;
+  if (ewdls_interp_eval_result(t->g1[0], &kd, &a) || ewdls_interp_eval_result(t->g1[1], &kd, &b)) {
+    ewdls_status_clear(); /* outside the grid: not an error here, the direct path takes over */
+    return 0;
+  }
+  if (!(a.err <= G1_INTERP_MAX && b.err <= G1_INTERP_MAX)) return 0;
+  *par = a, *perp = b;
+  return 1;
+}
+
 static int g1_cached(const ewdls_gamma_table *t, double kd, ewdls_result *par, ewdls_result *perp) {
   g1_cache *c = t->cache;
   if (!(c->valid && c->kd == kd)) {
     c->valid = 0;
-    int s = ewdls_average_g1(kd, t->avg, &c->perp, &c->par);
+    int s = g1_interp(t, kd, &c->par, &c->perp) ? EWDLS_SUCCESS : ewdls_average_g1(kd, t->avg, &c->perp, &c->par);
     if (s) return s;
     c->kd = kd, c->valid = 1;
   }

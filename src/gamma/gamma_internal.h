@@ -34,6 +34,7 @@ typedef struct {
 struct ewdls_gamma_table {
   unsigned what;
   ewdls_interp_plan *g2[2];          /* G2_par, G2_perp over kd (LOG) */
+  ewdls_interp_plan *g1[2];          /* G1_par, G1_perp over kd (LOG); NULL: not in the file */
   double *node[3];                   /* stored /h2 axes kd, qperp, qpar */
   size_t n[3];
   int qperp_sym;                     /* the qperp axis starts at 0: symmetry used */

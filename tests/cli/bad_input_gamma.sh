@@ -26,6 +26,10 @@ bad() {
 db=$tmp/fix.h5
 "$1/../tests/test_gamma" --write-fixture "$db" || { ko "fixture"; finish; exit 1; }
 g="$query gamma --db $db"
+# A database without the /g2 and /h2 tables (only the single-sphere table; ~1 s).
+printf 'single_sphere = yes\ng1 = no\n' >"$tmp/bare.scene"
+bare=$tmp/bare.h5
+"$1/ewdls-gen" build --scene "$tmp/bare.scene" --out "$bare" 2>/dev/null || ko "bare database"
 
 # gamma: every option
 for v in -1 0 nan abc "" 1e999 0.1 9; do bad "--kd" $g --kd "$v" --qperp 1 --qpar 2 --phi 0.1; done
@@ -43,7 +47,7 @@ bad "--plot" $g --kd 2 --qperp 1 --qpar 2 --phi 0.1 --plot "$tmp/no/such/dir/x.s
 bad "--format" $g --kd 2 --qperp 1 --qpar 2 --phi 0.1 --format xml
 bad "--bogus" $g --kd 2 --qperp 1 --qpar 2 --phi 0.1 --bogus
 bad "--db" $query gamma --db "$tmp/missing.h5" --kd 2 --qperp 1 --qpar 2 --phi 0.1
-bad "--db" $query gamma --db "$shipped" --kd 2 --qperp 1 --qpar 2 --phi 0.1   # no /h2 (yet)
+bad "--db" $query gamma --db "$bare" --kd 2 --qperp 1 --qpar 2 --phi 0.1   # no /g2, /h2
 bad "--kd" $query gamma --db "$shipped" --kd -2 --qperp 1 --qpar 2 --phi 0.1  # argument errors first
 
 # h2
@@ -51,7 +55,7 @@ bad "--kd" $query h2 --db $db --kd 7 --qperp 1 --qpar 2
 bad "--qpar" $query h2 --db $db --kd 2 --qperp 1 --qpar 12.5
 bad "--qperp" $query h2 --db $db --kd 2 --qperp x --qpar 2
 bad "--self" $query h2 --db $db --kd 2 --qperp 1 --qpar 2 --self=1
-bad "--db" $query h2 --db "$shipped" --kd 2 --qperp 1 --qpar 2
+bad "--db" $query h2 --db "$bare" --kd 2 --qperp 1 --qpar 2
 
 # isosbestic
 i="$query isosbestic --db $db"
