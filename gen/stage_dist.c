@@ -13,7 +13,7 @@
 static const stage_dist_preset PRESETS[] = {
     {"smoke", 0, 4},
     {"draft", 0, 6},
-    {"standard", 1, 8},
+    {"standard", 1, 6},
     {"high", 2, 10},
 };
 
