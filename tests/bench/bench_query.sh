@@ -69,16 +69,18 @@ cases=(
   "g|10|$db|$q g --kd 0.1:1:0.1 --db $db"
   "dsb --kd|10|$db|$q dsb --phi 0.1 --kd 0.1:1:0.1 --db $db"
   "s2|10|$db|$q s2 --kd 1 --qperp 1 --qpar 1:10:1 --db $db"
-  "s2|10000|$db|$q s2 --kd 1 --qperp 1 --qpar 0.002:20:0.002 --db $db"
+  "s2|10000|$db|$q s2 --kd 1 --qperp 1 --qpar 0.2:19.998:0.00198 --db $db"
 )
 if [ -n "$h2db" ]; then
   if "$q" gamma --help >/dev/null 2>&1; then
     cases+=("gamma|10|$h2db|$q gamma --kd 1 --qperp 1 --qpar 1:5.5:0.5 --phi 0.1 --db $h2db"
       "gamma|10000|$h2db|$q gamma --kd 1 --qperp 1 --qpar 0.2:5.1998:0.0005 --phi 0.1 --db $h2db")
   fi
-  # s2 takes S2_dist from /h2 when the database has it (query/cmd_s2.c)
-  cases+=("s2 (/h2)|10|$h2db|$q s2 --kd 1 --qperp 1 --qpar 1:10:1 --db $h2db"
-    "s2 (/h2)|10000|$h2db|$q s2 --kd 1 --qperp 1 --qpar 0.2:19.998:0.00198 --db $h2db")
+  # s2 takes S2_dist from /h2 when the database has it (query/cmd_s2.c), by quadrature if not
+  if [ "$h2db" != "$db" ]; then
+    cases+=("s2 (/h2)|10|$h2db|$q s2 --kd 1 --qperp 1 --qpar 1:10:1 --db $h2db"
+      "s2 (/h2)|10000|$h2db|$q s2 --kd 1 --qperp 1 --qpar 0.2:19.998:0.00198 --db $h2db")
+  fi
   cases+=("scene|10|$h2db|$q scene $LAB --theta 30:120:10 --alpha-r 10 --db $h2db"
     "scene|10000|$h2db|$q scene $LAB --theta 20.008:100:0.008 --alpha-r 10 --db $h2db")
 fi
