@@ -123,13 +123,15 @@ done:
   return s;
 }
 
-static int build_g1_and_self(ewdls_db_writer *w) {
+/* G1 on the 100-per-decade grid: independent averages, spread over the threads (one
+ * workspace each; every value is computed alone, so the result does not depend on
+ * the thread count). */
+static int build_g1_and_self(ewdls_db_writer *w, int nthreads) {
   size_t n;
   double *kd = log_grid_n(KD_MIN, KD_MAX, G1_PER_DECADE, &n);
   double *buf = malloc(8 * n * sizeof *buf);
-  ewdls_average_workspace *ws = ewdls_average_workspace_alloc();
   int s = EWDLS_SUCCESS;
-  if (!kd || !buf || !ws) {
+  if (!kd || !buf) {
     s = ewdls_status_set(EWDLS_ENOMEM, "out of memory");
     goto done;
   }
@@ -137,16 +139,37 @@ static int build_g1_and_self(ewdls_db_writer *w) {
   double *s1 = buf + 4 * n, *es1 = buf + 5 * n, *ss = buf + 6 * n, *ess = buf + 7 * n;
   progress pr;
   progress_start(&pr, "g1", n);
-  for (size_t i = 0; i < n; i++) {
-    ewdls_result a, b;
-    if ((s = ewdls_average_g1(kd[i], ws, &a, &b))) goto done;
-    gpe[i] = a.val, egpe[i] = a.err, gpa[i] = b.val, egpa[i] = b.err;
-    if ((s = ewdls_structure_s1(kd[i], &a))) goto done;
-    if ((s = ewdls_structure_s2_self(kd[i], &b))) goto done;
-    s1[i] = a.val, es1[i] = a.err, ss[i] = b.val, ess[i] = b.err;
-    progress_update(&pr, i + 1, NULL);
+  size_t ndone = 0;
+  char msg[512] = "";
+#pragma omp parallel num_threads(nthreads)
+  {
+    ewdls_average_workspace *ws = ewdls_average_workspace_alloc();
+#pragma omp for schedule(dynamic, 4)
+    for (long i = 0; i < (long)n; i++) {
+      ewdls_result a, b, c, d;
+      int st = ws ? ewdls_average_g1(kd[i], ws, &a, &b) : EWDLS_ENOMEM;
+      if (!st) st = ewdls_structure_s1(kd[i], &c);
+      if (!st) st = ewdls_structure_s2_self(kd[i], &d);
+#pragma omp critical(ewdls_g1_stage)
+      {
+        if (st && !s) {
+          s = st;
+          snprintf(msg, sizeof msg, "G1 at kd = %g: %s", kd[i], ws ? ewdls_status_message() : "out of memory");
+        }
+        if (!st) {
+          gpe[i] = a.val, egpe[i] = a.err, gpa[i] = b.val, egpa[i] = b.err;
+          s1[i] = c.val, es1[i] = c.err, ss[i] = d.val, ess[i] = d.err;
+        }
+        progress_update(&pr, ++ndone, NULL);
+      }
+    }
+    ewdls_average_workspace_free(ws);
   }
   progress_finish(&pr);
+  if (s) {
+    s = ewdls_status_set(s, "%s", msg);
+    goto done;
+  }
   const char *axes_g[] = {"/g1/kd"}, *axes_s[] = {"/structure/kd"};
   if ((s = ewdls_db_writer_add_group(w, "/g1", "dilute self-diffusion averages G1 = <f>_kappa (THEORY.md §4)")))
     goto done;
@@ -164,7 +187,6 @@ static int build_g1_and_self(ewdls_db_writer *w) {
   s = put_data(w, "/structure/S2_self", 1, &n, axes_s, ss, ess, "1",
                           "self part of S2 from the wall-induced density w(z)");
 done:
-  ewdls_average_workspace_free(ws);
   free(kd);
   free(buf);
   return s;
@@ -417,7 +439,7 @@ int gen_cmd_build(int argc, char **argv) {
   install_cleanup(ewdls_db_writer_temp_path(w));
   if ((s = ewdls_db_writer_set_provenance(w, "ewdls-gen", EWDLS_VERSION, EWDLS_GIT_COMMIT, params))) goto fail;
   if (sc.single_sphere && (s = build_single_sphere(w))) goto fail;
-  if (sc.g1 && (s = build_g1_and_self(w))) goto fail;
+  if (sc.g1 && (s = build_g1_and_self(w, (int)th))) goto fail;
   if (sc.g2) {
     const size_t n = preset->ngap;
     double *const d[4] = {dself, dself + n, dself + 2 * n, dself + 3 * n};
