@@ -2,8 +2,9 @@
  * D_b^s/D0 from the two semi-empirical fits of THEORY.md §6 (src/experiment, eq. 9 of
  * docs/derivations/experiment.md) and, with --kd, the near-wall ratios
  *   <D^s_perp,par>_kappa / D_b^s,  <D^s>_kappa/D0 = G1(kd) + phi G2(kd) + O(phi^2)
- * (THEORY.md §4), G1 and G2 as `ewdls-query g` gets them (query_g_values).
- * Path (docs/query.md): closed forms; G1 direct, G2 from the /self table. */
+ * (THEORY.md §4), G1 and G2 as `ewdls-query g` gets them (query_g_fast: interpolated
+ * /g1, /g2, the direct path where those do not reach).  Path (docs/query.md): closed
+ * forms for D_b^s. */
 #include <stdlib.h>
 
 #include "ewdls_average.h"
