@@ -2,8 +2,9 @@
  * kd = 1e-3 (bulk limit plus the far tail) and kd = 50 ... 1000 (all weight at contact),
  * against independent evaluations (docs/derivations/checks-h2.md §2).
  *
- * Synthetic table: Delta_c(eps) = f_c(eps) (alpha_c + beta_c ln eps) sampled on the 40 gaps
- * of the shipped /self table (1e-4 ... 200).  The table interpolates Delta/f with a natural
+ * Synthetic table: Delta_c(eps) = f_c(eps) (alpha_c + beta_c ln eps) sampled on the gaps
+ * of the shipped /self table (1e-4 ... 200; 40 or 24 of them while this was written).
+ * The table interpolates Delta/f with a natural
  * cubic spline in ln(eps), which reproduces a linear function of ln(eps) exactly, holds the
  * ratio constant below the first gap and continues Delta beyond the last one as
  * Delta_inf + B1/z + B2/z^2 with B2 fixed by continuity (header of ewdls_g2.h).  So the
