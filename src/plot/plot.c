@@ -225,6 +225,11 @@ int ewdls_plot_write(const char *path, const ewdls_plot_spec *sp) {
     free(tmp);
     return s;
   }
+  /* mkstemp creates mode 0600; a picture is an ordinary output file: 0666 less the
+   * umask, as fopen would create it. */
+  const mode_t mask = umask(0);
+  umask(mask);
+  fchmod(fd, 0666 & ~mask);
   close(fd);
   int width = sp->width > 0 ? sp->width : 900, height = sp->height > 0 ? sp->height : 600;
 
