@@ -268,9 +268,16 @@ static void test_gamma_values(const ewdls_gamma_table *t, const ewdls_db *db, in
     g_direct(kd, g2t, aw, g1, g2);
     s = ewdls_experiment_gamma1(kd, qpar, qperp, g1[0], g1[1], &ref1);
     EWDLS_CHECK(s == 0, "experiment_gamma1");
-    EWDLS_CHECK_REL(o.gamma1.val, ref1.val, 1e-13, "Gamma1 vs ewdls_experiment_gamma1");
-    EWDLS_CHECK(o.gamma1.err >= 0.5 * ref1.err && o.gamma1.err <= 2 * ref1.err, "Gamma1 err %g vs %g", o.gamma1.err,
-                ref1.err);
+    /* G1 is interpolated from /g1 (error ~1e-10, src/gamma): Gamma1 against the direct G1
+     * within the two error estimates, and the combination itself exactly against
+     * ewdls_experiment_gamma1 fed with the table's own G1 values. */
+    EWDLS_CHECK_ABS(o.gamma1.val, ref1.val, o.gamma1.err + ref1.err, "Gamma1 vs ewdls_experiment_gamma1 (direct G1)");
+    ewdls_result same;
+    s = ewdls_experiment_gamma1(kd, qpar, qperp, o.self.g1_par, o.self.g1_perp, &same);
+    EWDLS_CHECK(s == 0, "experiment_gamma1 (table G1)");
+    EWDLS_CHECK_REL(o.gamma1.val, same.val, 1e-13, "Gamma1 vs ewdls_experiment_gamma1 (same G1)");
+    EWDLS_CHECK(o.gamma1.err >= 0.5 * same.err && o.gamma1.err <= 2 * same.err, "Gamma1 err %g vs %g", o.gamma1.err,
+                same.err);
     /* G2 from /g2 (interpolated) vs the quadrature over /self, within the reported error. */
     EWDLS_CHECK(fabs(o.self.g2_par.val - g2[0].val) <= o.self.g2_par.err, "G2_par %g vs %g (err %g)", o.self.g2_par.val,
                 g2[0].val, o.self.g2_par.err);

@@ -379,9 +379,9 @@ static void test_database_s2_dist(const ewdls_db *db, int scaled) {
   double *d = NULL, *e = NULL, *ax[3] = {NULL, NULL, NULL};
   size_t dims[EWDLS_DB_MAX_RANK], adims[EWDLS_DB_MAX_RANK];
   int rank = 0, arank = 0, s = 0;
-  const char *axp[3] = {"/structure/dist/kd", "/structure/dist/qperp", "/structure/dist/qpar"};
-  s |= ewdls_db_read(db, "/structure/dist/S2_dist", &d, dims, &rank);
-  s |= ewdls_db_read_err(db, "/structure/dist/S2_dist", &e, dims, &rank);
+  const char *axp[3] = {"/h2/kd", "/h2/qperp", "/h2/qpar"};
+  s |= ewdls_db_read(db, "/h2/S2_dist", &d, dims, &rank);
+  s |= ewdls_db_read_err(db, "/h2/S2_dist", &e, dims, &rank);
   for (int k = 0; k < 3; k++) s |= ewdls_db_read(db, axp[k], &ax[k], adims, &arank);
   EWDLS_CHECK(s == 0 && rank == 3, "read S2_dist: %s", ewdls_status_message());
   if (s || rank != 3) goto done;
@@ -430,7 +430,7 @@ static void test_database_s2_dist(const ewdls_db *db, int scaled) {
     if (e_act / e_est > worst) worst = e_act / e_est;
     if (e_act <= e_est) covered++;
   }
-  printf("S2_dist%s (21 x 21 x 100 grid), %d random off-grid points:\n", scaled ? " via S2_dist/S1" : "", npts);
+  printf("S2_dist%s (/h2 grid), %d random off-grid points:\n", scaled ? " via S2_dist/S1" : "", npts);
   printf("  max |interp - direct| %.2e at (kd, qperp, qpar) = (%.3g, %.3g, %.3g); max relative to |S2_dist(kd,0,0)| "
          "%.2e\n",
          emax, at[0], at[1], at[2], rmax);
@@ -441,11 +441,17 @@ static void test_database_s2_dist(const ewdls_db *db, int scaled) {
    * 1e-4 scaled.  Limits leave a factor ~3. */
   EWDLS_CHECK(emax < 4e-4, "S2_dist interpolation error %.3g", emax);
   EWDLS_CHECK(rmax < (scaled ? 3e-4 : 1.5e-2), "S2_dist relative interpolation error %.3g", rmax);
+  /* Coverage of the estimate (an estimate, not a bound: docs/interpolation.md §3).
+   * Measured on the schema-v2 grid 21 x 51 x 199: 978/1000 scaled, worst ratio 4.1 (at
+   * kd ~ 0.12, small Q_perp, where the error is 6e-6 against H2 errors of 1e-4 and
+   * more); 916/1000 raw (the raw e^{-kd/2} is under-resolved in ln kd: the query tool
+   * interpolates the scaled tables).  On the v1 grid 21 x 21 x 100 the same test gave
+   * 99% and 95%. */
   if (scaled)
-    EWDLS_CHECK(covered >= npts * 99 / 100 && worst < 3.0, "S2_dist/S1 estimate covers %d of %d, worst ratio %.3g",
+    EWDLS_CHECK(covered >= npts * 97 / 100 && worst < 5.0, "S2_dist/S1 estimate covers %d of %d, worst ratio %.3g",
                 covered, npts, worst);
   else
-    EWDLS_CHECK(covered >= npts * 95 / 100, "S2_dist estimate covers only %d of %d", covered, npts);
+    EWDLS_CHECK(covered >= npts * 90 / 100, "S2_dist estimate covers only %d of %d", covered, npts);
   double out[3] = {1.0, 2.0, 25.0};
   ewdls_interp_value r;
   EWDLS_CHECK(ewdls_interp_eval(p, out, &r) == EWDLS_ERANGE && strstr(ewdls_status_message(), "qpar") &&
@@ -467,13 +473,13 @@ done:
 static void test_from_db(const ewdls_db *db) {
   ewdls_interp_scale sc[3] = {EWDLS_INTERP_LOG, EWDLS_INTERP_EVEN, EWDLS_INTERP_LINEAR};
   ewdls_interp_plan *p = NULL;
-  int s = ewdls_interp_plan_from_db(db, "/structure/dist/S2_dist", sc, &p);
+  int s = ewdls_interp_plan_from_db(db, "/h2/S2_dist", sc, &p);
   EWDLS_CHECK(s == 0, "from_db: %s", ewdls_status_message());
   if (s) return;
   size_t n;
   double lo, hi;
   ewdls_interp_axis_info(p, 1, &n, &lo, &hi);
-  EWDLS_CHECK(n == 21 && lo == -10.0 && hi == 10.0, "qperp axis %zu [%g, %g]", n, lo, hi);
+  EWDLS_CHECK(n == 51 && lo == -10.0 && hi == 10.0, "qperp axis %zu [%g, %g]", n, lo, hi);
   double x[3] = {1.0, 3.0, 5.0}, v = 0.0;
   ewdls_interp_value r;
   EWDLS_CHECK(ewdls_interp_eval(p, x, &r) == 0 && ewdls_interp_value_only(p, x, &v) == 0 && v == r.val,

@@ -37,7 +37,7 @@
 
 /* Version of the layout conventions above.  Readers accept exactly this version;
  * bump it whenever a change would make old readers misinterpret new files. */
-#define EWDLS_DB_SCHEMA_VERSION 1
+#define EWDLS_DB_SCHEMA_VERSION 2
 
 /* Highest rank of a data dataset. */
 #define EWDLS_DB_MAX_RANK 4

@@ -43,7 +43,7 @@ check "awk -v a=$csv -v b=$json -v c=$tab 'BEGIN { exit !(a==b && (a-c)<1e-9 && 
 check "$query g --kd 0.5,1 --format json | grep -q '^\\[' "
 
 # The shipped database opens and carries its provenance.
-check "$query info | grep -q '^schema_version: 1'"
+check "$query info | grep -q '^schema_version: 2'"
 check "$query info | grep -q '/g1/G1_perp'"
 
 finish
