@@ -43,9 +43,11 @@ bench: build
 	@for b in $(BUILD)/bench/bench_*; do echo "== $$b"; $$b; done
 	@echo "== tests/bench/bench_query.sh"; bash tests/bench/bench_query.sh $(BUILD)/bin
 
-# Regenerate the shipped database (atomic replace of tables/ewdls.h5).
+# Regenerate the shipped database (atomic replace of tables/ewdls.h5); the mobility
+# samples stay in the build directory, so a rerun with unchanged hydrodynamics only
+# redoes the integrals (docs/generator.md).
 tables: build
-	$(BUILD)/bin/ewdls-gen build --out tables/ewdls.h5 --accuracy standard --threads $(JOBS)
+	$(BUILD)/bin/ewdls-gen build --out tables/ewdls.h5 --accuracy standard --threads $(JOBS) --cache $(BUILD)/ewdls.cache.h5
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan
