@@ -1,9 +1,9 @@
 /* bench_accuracy.c: error against run time of the generator's accuracy presets
  * (generator issue, docs/accuracy.md).  Reads databases built by
- * tests/bench/bench_accuracy.sh and prints, for G2 at kd = 0.2, 1, 5 and for H2_dist
- * at the points of its scene, each preset's value, its stored error estimate and its
- * actual error against the last (highest) preset, with the wall time; writes the
- * picture error vs time (log-log) with src/plot.
+ * tests/bench/bench_accuracy.sh and prints, for G2 at kd = 0.2, 1, 5 and for H2_dist/S1
+ * at five (kd, Q_par d, Q_perp d) points, each preset's value, its stored error
+ * estimate and its actual error against the last (highest) preset, with the run time
+ * given; writes the picture error vs time (log-log) with src/plot.
  *
  * usage: bench_accuracy OUT.svg|- NAME=SECONDS=FILE... (G2 databases, highest last)
  *        [-- NAME=SECONDS=FILE... (H2 databases, highest last)]
@@ -95,43 +95,34 @@ int main(int argc, char **argv) {
     }
   }
   if (nh) {
-    /* the H2 points: every grid point of the reference database's scene */
-    double lo[3], hi[3];
-    size_t n[3];
-    for (int a = 0; a < 3; a++) ewdls_gamma_axis(h[nh - 1].t, a, &lo[a], &hi[a], &n[a]);
-    printf("\nH2_dist (mu0 per phi) at kd = %g: value, estimate, actual error against '%s'\n", lo[0], h[nh - 1].name);
-    printf("%-10s %9s %6s %6s %12s %8s %8s %12s %8s %8s\n", "preset", "time_s", "qpar", "qperp", "H_par", "est",
-           "err", "H_perp", "est", "err");
-    const double qpar[2] = {lo[2], hi[2]}, qperp[2] = {lo[1] < 0.0 ? 0.0 : lo[1], hi[1]};
-    int first = ns;
-    for (int j = 0; j < 4 && ns < EWDLS_PLOT_MAX_SERIES; j++) {
-      snprintf(labels[ns], sizeof labels[ns], "H∥ (%g, %g)", qpar[j / 2], qperp[j % 2]);
-      ser[ns] = (ewdls_plot_series){labels[ns], 0, ex[ns], ey[ns], 0};
-      ns++;
-    }
+    /* The H2 points: from the near-bulk to the near-wall kd, small to large Q (all inside
+     * the /h2 grid of the shipped scene).  Printed: the S1-scaled distinct parts that
+     * enter Gamma2 (docs/derivations/gamma.md), H_c/S1. */
+    static const double P[5][3] = {{0.2, 1.0, 0.0}, {1.0, 2.0, 3.0}, {2.6, 5.0, 3.0}, {5.0, 10.0, 0.0}, {10.0, 20.0, 10.0}};
+    printf("\nH2_dist/S1 (mu0 per phi): value, stored error estimate, actual error against '%s'\n", h[nh - 1].name);
+    printf("%-10s %9s %5s %5s %5s %11s %8s %8s %11s %8s %8s %11s %8s %8s\n", "preset", "time_s", "kd", "qpar",
+           "qperp", "H_par/S1", "est", "err", "H_perp/S1", "est", "err", "H_I/S1", "est", "err");
+    /* Only G2 is drawn: with two H2 presets each point would be a single marker. */
     for (int p = 0; p < nh; p++)
-      for (int j = 0; j < 4; j++) {
+      for (int j = 0; j < 5; j++) {
         ewdls_gamma_dist r, v;
-        if (ewdls_gamma_eval_dist(h[nh - 1].t, lo[0], qpar[j / 2], qperp[j % 2], &r) ||
-            ewdls_gamma_eval_dist(h[p].t, lo[0], qpar[j / 2], qperp[j % 2], &v))
+        if (ewdls_gamma_eval_dist(h[nh - 1].t, P[j][0], P[j][1], P[j][2], &r) ||
+            ewdls_gamma_eval_dist(h[p].t, P[j][0], P[j][1], P[j][2], &v))
           return fprintf(stderr, "%s\n", ewdls_status_message()), 1;
-        const double e1 = fabs(v.h_par.val - r.h_par.val), e2 = fabs(v.h_perp.val - r.h_perp.val);
-        printf("%-10s %9.1f %6g %6g %12.6f %8.1e %8.1e %12.6f %8.1e %8.1e\n", h[p].name, h[p].sec, qpar[j / 2],
-               qperp[j % 2], v.h_par.val, v.h_par.err, e1, v.h_perp.val, v.h_perp.err, e2);
-        if (p < nh - 1 && first + j < ns) {
-          ewdls_plot_series *s = &ser[first + j];
-          ex[first + j][s->n] = h[p].sec;
-          ey[first + j][s->n] = fmax(e1, 1e-12);
-          s->n++;
-        }
+        const double is1 = exp(0.5 * P[j][0]); /* 1/S1 = e^{kappa a} */
+        const ewdls_result *vc[3] = {&v.h_par, &v.h_perp, &v.h_i}, *rc[3] = {&r.h_par, &r.h_perp, &r.h_i};
+        printf("%-10s %9.1f %5g %5g %5g", h[p].name, h[p].sec, P[j][0], P[j][1], P[j][2]);
+        for (int c = 0; c < 3; c++)
+          printf(" %11.6f %8.1e %8.1e", vc[c]->val * is1, vc[c]->err * is1, fabs(vc[c]->val - rc[c]->val) * is1);
+        printf("\n");
       }
   }
   int keep = 0;
   for (int s = 0; s < ns; s++)
     if (ser[s].n) ser[keep++] = ser[s];
   if (strcmp(argv[1], "-") != 0 && keep) {
-    ewdls_plot_spec spec = {"ewdls-gen: error against the highest preset vs wall time (2 threads)",
-                            "wall time (s)", "|value − highest preset| (D₀ resp. μ₀ per φ)", (size_t)keep, ser,
+    ewdls_plot_spec spec = {"G⁽²⁾ error against the high preset (Table 1 scene, 2 cores)",
+                            "wall time (s)", "|G⁽²⁾ − G⁽²⁾(high)| (D₀ per φ)", (size_t)keep, ser,
                             0, NULL, 0, 0.0, 1, 1, 0, 0};
     if (ewdls_plot_write(argv[1], &spec)) return fprintf(stderr, "%s\n", ewdls_status_message()), 1;
     fprintf(stderr, "bench_accuracy: wrote %s\n", argv[1]);
