@@ -250,7 +250,7 @@ int query_cmd_gamma(int argc, char **argv) {
   if ((s = query_phi_list(ewdls_cli_value(opts, nopts, "phi"), &phi, &nphi, &phi_max))) goto fail;
   if ((s = query_plot_option(plot))) goto fail;
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  if ((s = query_gamma_load(db, EWDLS_GAMMA_ALL, &gt))) goto fail;
+  if ((s = query_gamma_load(db, EWDLS_GAMMA_ALL | (errors ? 0u : EWDLS_GAMMA_VALUES_ONLY), &gt))) goto fail;
   if ((s = query_scan_check(gt, &sc))) goto fail;
   if ((s = query_gamma_check(gt, -1, "--kd", &sc.kd, 1))) goto fail;
   const char *names[NBASE + NSW + NHS];

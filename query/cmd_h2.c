@@ -45,7 +45,7 @@ int query_cmd_h2(int argc, char **argv) {
   if ((s = query_output_options(opts, nopts, &fmt, &errors))) goto fail;
   if ((s = query_scan_options(opts, nopts, &sc))) goto fail;
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  if ((s = query_gamma_load(db, self ? EWDLS_GAMMA_ALL : EWDLS_GAMMA_DIST, &gt))) goto fail;
+  if ((s = query_gamma_load(db, (self ? EWDLS_GAMMA_ALL : EWDLS_GAMMA_DIST) | (errors ? 0u : EWDLS_GAMMA_VALUES_ONLY), &gt))) goto fail;
   if ((s = query_scan_check(gt, &sc))) goto fail;
   if (self && (s = query_gamma_check(gt, -1, "--kd", &sc.kd, 1))) goto fail;
   const char *names[NDIST + NSELF];

@@ -62,7 +62,7 @@ int query_cmd_s2(int argc, char **argv) {
   const char *names[] = {"qpar", "S1", "S2_self", "S2_dist", "S1_err", "S2_self_err", "S2_dist_err"};
   t = ewdls_cli_table_alloc(errors ? 7 : 4, names);
   if (ewdls_db_has(db, "/h2")) {
-    if ((s = query_gamma_load(db, EWDLS_GAMMA_DIST, &gt))) goto fail;
+    if ((s = query_gamma_load(db, EWDLS_GAMMA_DIST | (errors ? 0u : EWDLS_GAMMA_VALUES_ONLY), &gt))) goto fail;
     if ((s = query_gamma_check(gt, 0, "--kd", &kd, 1)) || (s = query_gamma_check(gt, 1, "--qperp", &qperp, 1)) ||
         (s = query_gamma_check(gt, 2, "--qpar", qpar, n)))
       goto fail;

@@ -156,7 +156,7 @@ int query_cmd_scene(int argc, char **argv) {
   if ((s = ewdls_experiment_d0(temp, visc * MPAS, a, &d0))) goto fail;
   const double kd = kappa * d;
   if ((s = query_open_db(ewdls_cli_value(opts, nopts, "db"), &db))) goto fail;
-  if ((s = query_gamma_load(db, EWDLS_GAMMA_ALL, &gt))) goto fail;
+  if ((s = query_gamma_load(db, EWDLS_GAMMA_ALL | (errors ? 0u : EWDLS_GAMMA_VALUES_ONLY), &gt))) goto fail;
   /* kd inside both stored kd axes (/g2 and /h2); named after the incidence angle, the
    * usual knob */
   if ((s = query_gamma_check(gt, -1, KD_LIMIT, &kd, 1)) || (s = query_gamma_check(gt, 0, KD_LIMIT, &kd, 1))) goto fail;

@@ -435,7 +435,8 @@ static void test_loading(const char *fixture, const char *slice) {
   EWDLS_CHECK(s == EWDLS_EINVAL && strstr(ewdls_status_message(), "/h2"), "dist without DIST: %s",
               ewdls_status_message());
   ewdls_gamma_table_free(t);
-  EWDLS_CHECK(ewdls_gamma_table_load(db, 0, &t) == EWDLS_EINVAL && ewdls_gamma_table_load(db, 8, &t) == EWDLS_EINVAL,
+  EWDLS_CHECK(ewdls_gamma_table_load(db, 0, &t) == EWDLS_EINVAL && ewdls_gamma_table_load(db, 8, &t) == EWDLS_EINVAL &&
+                  ewdls_gamma_table_load(db, EWDLS_GAMMA_VALUES_ONLY, &t) == EWDLS_EINVAL,
               "bad flags");
   ewdls_db_close(db);
 
@@ -465,6 +466,26 @@ static void test_loading(const char *fixture, const char *slice) {
   }
   ewdls_db_close(db);
   (void)fixture;
+}
+
+/* EWDLS_GAMMA_VALUES_ONLY (no /h2 error data sets read): bitwise the same values, and
+ * errors no larger (the stored part is left out, the interpolation estimate stays). */
+static void test_values_only(const ewdls_gamma_table *full, const ewdls_db *db) {
+  ewdls_gamma_table *v = NULL;
+  int s = ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL | EWDLS_GAMMA_VALUES_ONLY, &v);
+  EWDLS_CHECK(s == 0, "values-only load: %s", ewdls_status_message());
+  if (s) return;
+  static const double pt[4][3] = {{0.6, 1.1, 0.0}, {1.7, 4.3, 2.9}, {3.1, 6.2, 1.3}, {4.7, 8.9, 0.4}}; /* inside SMALL */
+  for (int i = 0; i < 4; i++) {
+    ewdls_gamma_parts a, b;
+    int sa = ewdls_gamma_eval(full, pt[i][0], pt[i][1], pt[i][2], 0.1, &a);
+    int sb = ewdls_gamma_eval(v, pt[i][0], pt[i][1], pt[i][2], 0.1, &b);
+    EWDLS_CHECK(sa == 0 && sb == 0, "eval at point %d: %s", i, ewdls_status_message());
+    EWDLS_CHECK(a.gamma.val == b.gamma.val && a.gamma2.val == b.gamma2.val, "values-only changes Gamma at point %d", i);
+    EWDLS_CHECK(b.gamma2.err <= a.gamma2.err, "values-only Gamma2 error %g above the full %g", b.gamma2.err,
+                a.gamma2.err);
+  }
+  ewdls_gamma_table_free(v);
 }
 
 int main(int argc, char **argv) {
@@ -502,7 +523,7 @@ int main(int argc, char **argv) {
     if (!s) s = ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL, &t);
     EWDLS_CHECK(s == 0, "load: %s", ewdls_status_message());
     if (!s) {
-      if (!synthetic) test_dist_accuracy(t), test_refusals(t), test_slice_exact(t, db);
+      if (!synthetic) test_dist_accuracy(t), test_refusals(t), test_slice_exact(t, db), test_values_only(t, db);
       test_gamma_values(t, db, synthetic);
       test_symmetry(t, synthetic);
       test_isosbestic(t, synthetic);

@@ -62,6 +62,10 @@
 #define EWDLS_GAMMA_SELF 1u /* /g2 (G2); G1 needs no table (see above) */
 #define EWDLS_GAMMA_DIST 2u /* the /h2 group: H_par, H_perp, H_I, H_R, S2_dist (+ _err) */
 #define EWDLS_GAMMA_ALL (EWDLS_GAMMA_SELF | EWDLS_GAMMA_DIST)
+/* With EWDLS_GAMMA_DIST: do not read the /h2 error data sets (half of the /h2 bytes) —
+ * for queries that print no errors.  The distinct parts' err then holds only the
+ * interpolation estimate, not the stored errors. */
+#define EWDLS_GAMMA_VALUES_ONLY 4u
 
 typedef struct ewdls_gamma_table ewdls_gamma_table;
 

@@ -77,7 +77,7 @@ static int load_self(const ewdls_db *db, ewdls_gamma_table *t) {
 }
 
 /* Read one /h2 data set and its error, check shape [kd][qperp][qpar] and axes. */
-static int read_dist(const ewdls_db *db, int i, const size_t want[3], double **data, double **err) {
+static int read_dist(const ewdls_db *db, int i, const size_t want[3], int values_only, double **data, double **err) {
   char path[64], epath[80];
   snprintf(path, sizeof path, "/h2/%s", DIST_NAME[i]);
   snprintf(epath, sizeof epath, "%s_err", path);
@@ -95,7 +95,14 @@ static int read_dist(const ewdls_db *db, int i, const size_t want[3], double **d
   ewdls_db_strings_free(axes, naxes);
   if (!ok) return ewdls_status_set(EWDLS_EFORMAT, "%s: axes must be /h2/kd, /h2/qperp, /h2/qpar", path);
   if ((s = ewdls_db_read(db, path, data, dims, &rank))) return s;
-  if ((s = ewdls_db_read_err(db, path, err, edims, &erank))) return s;
+  if (values_only) { /* EWDLS_GAMMA_VALUES_ONLY: zeros in place of the stored errors */
+    for (int k = 0; k < rank && k < EWDLS_DB_MAX_RANK; k++) edims[k] = dims[k];
+    erank = rank;
+    size_t n = 1;
+    for (int k = 0; k < rank; k++) n *= dims[k];
+    if (!(*err = calloc(n ? n : 1, sizeof **err))) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for %s", path);
+  } else if ((s = ewdls_db_read_err(db, path, err, edims, &erank)))
+    return s;
   ok = rank == 3 && erank == 3;
   for (int k = 0; ok && k < 3; k++) ok = dims[k] == want[k] && edims[k] == want[k];
   if (!ok) return ewdls_status_set(EWDLS_EFORMAT, "%s: shape does not match its axes [kd][qperp][qpar]", path);
@@ -164,7 +171,7 @@ static int load_dist(const ewdls_db *db, ewdls_gamma_table *t) {
   t->qperp_sym = t->node[1][0] == 0.0;
   const size_t nk = t->n[0], nl = t->n[1] * t->n[2];
   for (int i = 0; i < DIST_N && !s; i++) {
-    if ((s = read_dist(db, i, t->n, &t->val[i], &t->err[i]))) return s;
+    if ((s = read_dist(db, i, t->n, (t->what & EWDLS_GAMMA_VALUES_ONLY) != 0, &t->val[i], &t->err[i]))) return s;
     for (size_t a = 0; a < nk; a++) {
       const double inv_s1 = exp(0.5 * t->node[0][a]); /* 1/S1, THEORY.md §3 */
       for (size_t l = 0; l < nl; l++) t->val[i][a * nl + l] *= inv_s1, t->err[i][a * nl + l] *= inv_s1;
@@ -277,7 +284,7 @@ int gamma_slice(const ewdls_gamma_table *t, double kd, ewdls_interp_plan *const 
 int ewdls_gamma_table_load(const ewdls_db *db, unsigned what, ewdls_gamma_table **out) {
   *out = NULL;
   if (!db) return ewdls_status_set(EWDLS_EINVAL, "gamma table: no database");
-  if (!what || (what & ~EWDLS_GAMMA_ALL))
+  if (!(what & EWDLS_GAMMA_ALL) || (what & ~(EWDLS_GAMMA_ALL | EWDLS_GAMMA_VALUES_ONLY)))
     return ewdls_status_set(EWDLS_EINVAL, "gamma table: bad flags 0x%x", what);
   ewdls_gamma_table *t = calloc(1, sizeof *t);
   if (!t) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the gamma table");
