@@ -16,10 +16,17 @@
 
 /* Under LeakSanitizer (the CI's sanitizer run): fontconfig, which cairo loads for the
  * text of PNG pictures (--plot FILE.png), keeps its cache for the life of the process;
- * not our allocation (tests/test_plot.c has the same suppression).  One definition per
- * program: this is the one of ewdls-query. */
+ * and HDF5 1.10 loses a small internal allocation when it meets a corrupted object
+ * header (upstream HDFGroup/hdf5#6386; docs/database.md), which tests/cli/bad_db.sh
+ * provokes on purpose.  Neither is our allocation (objects we leave open stay reachable
+ * through HDF5's id lists and are not reported either way).  tests/test_plot.c has the
+ * fontconfig one.  One definition per program: this is the one of ewdls-query. */
 const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\nleak:libhdf5\n"; }
+/* ... and keeps the "Suppressions used" report off stderr, whose one-line contract the
+ * CLI tests check. */
+const char *__lsan_default_options(void);
+const char *__lsan_default_options(void) { return "print_suppressions=0"; }
 
 static const char PROG[] = "ewdls-query gamma";
 
