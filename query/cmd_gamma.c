@@ -91,6 +91,12 @@ int query_scan_options(const ewdls_cli_option *opts, size_t nopts, query_scan *s
   return EWDLS_SUCCESS;
 }
 
+int query_scan_hint(ewdls_gamma_table *t, const query_scan *sc) {
+  double lo = sc->qperp[0], hi = sc->qperp[0];
+  for (size_t i = 1; i < sc->nqperp; i++) lo = fmin(lo, sc->qperp[i]), hi = fmax(hi, sc->qperp[i]);
+  return ewdls_gamma_table_qperp_range(t, lo, hi);
+}
+
 void query_scan_free(query_scan *sc) {
   free(sc->kds);
   free(sc->qpar);
@@ -249,7 +255,7 @@ static int run(query_run *q) {
   }
   if ((s = query_run_open_db(q))) goto done;
   if ((s = query_gamma_load(q->db, EWDLS_GAMMA_ALL | query_gamma_error_flags(&q->out) | (sc.nkd > 1 ? EWDLS_GAMMA_KEEP_SLICES : 0u), &gt))) goto done;
-  if ((s = query_scan_check(gt, &sc))) goto done;
+  if ((s = query_scan_check(gt, &sc)) || (s = query_scan_hint(gt, &sc))) goto done;
   if ((s = query_gamma_check(gt, -1, "--kd", sc.kds, sc.nkd))) goto done;
   if (plot && sc.nkd > 1) {
     s = ewdls_status_set(EWDLS_EINVAL, "--plot: one --kd per picture (%zu given)", sc.nkd);

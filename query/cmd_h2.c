@@ -33,7 +33,7 @@ static int run(query_run *q) {
   if ((s = query_run_open_db(q))) goto done;
   if ((s = query_gamma_load(q->db, (self ? EWDLS_GAMMA_ALL : EWDLS_GAMMA_DIST) | query_gamma_error_flags(&q->out) |
                                       (sc.nkd > 1 ? EWDLS_GAMMA_KEEP_SLICES : 0u), &gt))) goto done;
-  if ((s = query_scan_check(gt, &sc))) goto done;
+  if ((s = query_scan_check(gt, &sc)) || (s = query_scan_hint(gt, &sc))) goto done;
   if (self && (s = query_gamma_check(gt, -1, "--kd", sc.kds, sc.nkd))) goto done;
   const char *names[NDIST + NSELF], *units[NDIST + NSELF];
   size_t nres = 0;

@@ -45,7 +45,8 @@ static int run(query_run *q) {
     if ((s = query_gamma_load(q->db, EWDLS_GAMMA_DIST | EWDLS_GAMMA_S2_ONLY | query_gamma_error_flags(&q->out), &gt)))
       goto done; /* S2_dist alone: a fifth of the /h2 bytes (docs/query.md "Cost") */
     if ((s = query_gamma_check(gt, 0, "--kd", &kd, 1)) || (s = query_gamma_check(gt, 1, "--qperp", &qperp, 1)) ||
-        (s = query_gamma_check(gt, 2, "--qpar", qpar, n)))
+        (s = query_gamma_check(gt, 2, "--qpar", qpar, n)) ||
+        (s = ewdls_gamma_table_qperp_range(gt, qperp, qperp))) /* plans on its nodes only (the same results) */
       goto done;
   } else {
     if ((s = ewdls_structure_workspace_alloc(EWDLS_STRUCTURE_WS_DEFAULT, &w))) goto done;

@@ -117,6 +117,9 @@ typedef struct {
 } query_scan;
 int query_scan_options(const ewdls_cli_option *opts, size_t nopts, query_scan *sc);
 int query_scan_check(const ewdls_gamma_table *t, const query_scan *sc); /* every kd, qperp, qpar in /h2 */
+/* Tell t the scan's qperp range, so that its /h2 plans hold the nodes the scan reads only
+ * (ewdls_gamma_table_qperp_range: the same results, docs/query.md "Cost"). */
+int query_scan_hint(ewdls_gamma_table *t, const query_scan *sc);
 void query_scan_free(query_scan *sc);
 
 /* --phi LIST in [0, 0.5); query_phi_warn prints the one-line warning above 0.25. */

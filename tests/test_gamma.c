@@ -566,6 +566,51 @@ static void test_keep_slices(const ewdls_db *db) {
   ewdls_gamma_table_free(b);
 }
 
+/* ewdls_gamma_table_qperp_range (a hint: plans on the hint's Q_perp nodes only) against a
+ * table without it: every value and error equal to the bit, for points in the hint (one
+ * qperp, a range, negative qperp), outside it (the slice rebuilt on the whole grid) and back,
+ * with and without estimates, and a new hint; refusals of a NaN or empty range. */
+static void test_qperp_range(const ewdls_db *db) {
+  const unsigned flags[] = {EWDLS_GAMMA_ALL, EWDLS_GAMMA_ALL | EWDLS_GAMMA_VALUES_ONLY,
+                            EWDLS_GAMMA_ALL | EWDLS_GAMMA_NO_ESTIMATES};
+  for (size_t f = 0; f < sizeof flags / sizeof *flags; f++) {
+    ewdls_gamma_table *a = NULL, *b = NULL;
+    int s = ewdls_gamma_table_load(db, flags[f], &a);
+    if (!s) s = ewdls_gamma_table_load(db, flags[f], &b);
+    if (!s) s = ewdls_gamma_table_qperp_range(b, 1.2, 1.2);
+    EWDLS_CHECK(s == 0, "qperp-range load: %s", ewdls_status_message());
+    /* kd, qperp: the hint's qperp, then outside it, back in, another kd; then a range hint */
+    const double pts[][2] = {{1.7, 1.2}, {1.7, 1.2}, {1.7, 3.5}, {1.7, 1.2}, {2.9, 1.2}, {2.9, -1.2},
+                             {2.9, 0.0}, {1.3, -2.0}, {1.3, 0.4}, {1.3, 2.5}, {1.3, 7.9}};
+    int n = 0, bad = 0;
+    for (size_t k = 0; !s && k < sizeof pts / sizeof *pts; k++) {
+      if (k == 7) s = ewdls_gamma_table_qperp_range(b, -2.0, 2.5); /* a new hint: a range across 0 */
+      for (double qpar = 0.5; qpar <= 11.5 && !s; qpar += 0.75, n++) {
+        ewdls_gamma_parts pa, pb;
+        s = ewdls_gamma_eval(a, pts[k][0], qpar, pts[k][1], 0.1, &pa);
+        if (!s) s = ewdls_gamma_eval(b, pts[k][0], qpar, pts[k][1], 0.1, &pb);
+        EWDLS_CHECK(s == 0, "qperp-range eval: %s", ewdls_status_message());
+        bad += !(same(pa.gamma.val, pb.gamma.val) && same(pa.gamma.err, pb.gamma.err) && same(pa.s2.val, pb.s2.val) &&
+                 same(pa.s2.err, pb.s2.err) && same(pa.dist.h_r.val, pb.dist.h_r.val) &&
+                 same(pa.dist.h_r.err, pb.dist.h_r.err) && same(pa.dist.h_i.val, pb.dist.h_i.val) &&
+                 same(pa.dist.h_i.err, pb.dist.h_i.err) && same(pa.dist.h_par.err, pb.dist.h_par.err));
+      }
+    }
+    EWDLS_CHECK(n == 11 * 15 && bad == 0, "flags 0x%x: with and without the qperp hint differ at %d of %d points",
+                flags[f], bad, n);
+    ewdls_gamma_table_free(a);
+    ewdls_gamma_table_free(b);
+  }
+  ewdls_gamma_table *t = NULL;
+  int s = ewdls_gamma_table_load(db, EWDLS_GAMMA_ALL, &t);
+  EWDLS_CHECK(s == 0, "load: %s", ewdls_status_message());
+  EWDLS_CHECK(ewdls_gamma_table_qperp_range(t, 2.0, 1.0) == EWDLS_EINVAL, "empty qperp range accepted");
+  EWDLS_CHECK(ewdls_gamma_table_qperp_range(t, NAN, 1.0) == EWDLS_EINVAL, "NaN qperp range accepted");
+  EWDLS_CHECK(ewdls_gamma_table_qperp_range(NULL, 0.0, 1.0) == EWDLS_EINVAL, "NULL table accepted");
+  ewdls_gamma_table_free(t);
+  ewdls_status_clear();
+}
+
 int main(int argc, char **argv) {
   ewdls_status_init();
   if (argc >= 3 && strcmp(argv[1], "--write-fixture") == 0) {
@@ -603,7 +648,7 @@ int main(int argc, char **argv) {
     EWDLS_CHECK(s == 0, "load: %s", ewdls_status_message());
     if (!s) {
       if (!synthetic) test_dist_accuracy(t), test_refusals(t), test_slice_exact(t, db), test_values_only(t, db),
-                      test_no_estimates(t, db), test_keep_slices(db);
+                      test_no_estimates(t, db), test_keep_slices(db), test_qperp_range(db);
       test_gamma_values(t, db, synthetic);
       test_symmetry(t, synthetic);
       test_isosbestic(t, synthetic);

@@ -111,6 +111,16 @@ void ewdls_gamma_table_free(ewdls_gamma_table *t); /* NULL allowed */
 /* The flags the table was loaded with. */
 unsigned ewdls_gamma_table_what(const ewdls_gamma_table *t);
 
+/* A hint: the evaluations that follow have qperp in [lo, hi] (of the stored grid; a range
+ * beyond it is clipped to it).  The /h2 plans of a kd slice are then built on the Q_perp
+ * nodes those points read only (ewdls_interp_plan_alloc_window: 6 of the 101 mirrored nodes
+ * of the shipped grid for one qperp), and the kd collapse computes its error estimate on
+ * those rows only: about half the cost of a slice (docs/query.md "Cost").  Every result is
+ * bitwise that of a table without the hint; a point outside [lo, hi] is evaluated all the
+ * same, from a slice built on the whole grid.  A new hint replaces the old one.
+ * EWDLS_EINVAL for NaN, lo > hi or a table without EWDLS_GAMMA_DIST. */
+int ewdls_gamma_table_qperp_range(ewdls_gamma_table *t, double lo, double hi);
+
 /* Self-diffusion and first-order parts at kd (needs EWDLS_GAMMA_SELF). */
 typedef struct {
   ewdls_result s1, s2_self;              /* 1 */

@@ -42,6 +42,15 @@ void ewdls_gamma_table_free(ewdls_gamma_table *t) {
 
 unsigned ewdls_gamma_table_what(const ewdls_gamma_table *t) { return t ? t->what : 0u; }
 
+int ewdls_gamma_table_qperp_range(ewdls_gamma_table *t, double lo, double hi) {
+  if (!t || !(t->what & EWDLS_GAMMA_DIST))
+    return ewdls_status_set(EWDLS_EINVAL, "gamma table: loaded without the distinct-part (/h2) tables");
+  if (!(lo <= hi)) return ewdls_status_set(EWDLS_EINVAL, "gamma table: qperp range [%g, %g] is empty or NaN", lo, hi);
+  if (t->slice->windowed && !(lo >= t->slice->wlo && hi <= t->slice->whi)) slice_free(t->slice); /* plans too narrow */
+  t->have_range = 1, t->qperp_lo = lo, t->qperp_hi = hi;
+  return EWDLS_SUCCESS;
+}
+
 /* /g2 and, when the file has it, /g1 (G1_INTERP_MAX decides per query whether the
  * interpolant is used). */
 static int load_self(const ewdls_db *db, ewdls_gamma_table *t) {
@@ -88,13 +97,15 @@ static int check_dist(const ewdls_db *db, int i, const size_t want[3], int value
  * ([qperp][qpar]; NULL: none, EWDLS_GAMMA_NO_ESTIMATES).  Even quantities use the EVEN axis in qperp; H_R, odd in qperp
  * (docs/derivations/distinct-part.md §3), is mirrored here with a sign change onto a
  * linear axis [-max, max], so qperp = 0 is an interior node for it as well; its value at
- * qperp = 0 is 0 by oddness (a nonzero value there is moved into the error). */
-static int plan_slice(const ewdls_gamma_table *t, int i, const double *v, const double *e, ewdls_interp_plan **out) {
+ * qperp = 0 is 0 by oddness (a nonzero value there is moved into the error).  win: the
+ * plans' qperp window (NULL: the whole grid; e is read on its rows only, gamma_slice). */
+static int plan_slice(const ewdls_gamma_table *t, int i, const double *v, const double *e, const double *win,
+                      ewdls_interp_plan **out) {
   const size_t np = t->n[1], nq = t->n[2];
   const int odd = i == DIST_HR && t->qperp_sym;
   ewdls_interp_axis ax[2] = {{"qperp", np, t->node[1], t->qperp_sym ? EWDLS_INTERP_EVEN : EWDLS_INTERP_LINEAR},
                              {"qpar", nq, t->node[2], EWDLS_INTERP_LINEAR}};
-  if (!odd) return ewdls_interp_plan_alloc(DIST_NAME[i], 2, ax, v, e, out);
+  if (!odd) return ewdls_interp_plan_alloc_window(DIST_NAME[i], 2, ax, v, e, win, out);
   const size_t npm = 2 * np - 1, off = np - 1;
   double *mv = malloc(npm * nq * sizeof *mv), *me = malloc(npm * nq * sizeof *me), *px = malloc(npm * sizeof *px);
   int s = EWDLS_SUCCESS;
@@ -112,7 +123,7 @@ static int plan_slice(const ewdls_gamma_table *t, int i, const double *v, const 
     }
   }
   ax[0] = (ewdls_interp_axis){"qperp", npm, px, EWDLS_INTERP_LINEAR};
-  s = ewdls_interp_plan_alloc(DIST_NAME[i], 2, ax, mv, e ? me : NULL, out);
+  s = ewdls_interp_plan_alloc_window(DIST_NAME[i], 2, ax, mv, e ? me : NULL, win, out); /* the same nodes: same window */
 done:
   free(mv);
   free(me);
@@ -301,7 +312,7 @@ static void slice_free(dist_slice *sl) {
   lines_free(sl);
   sl->seen = 0;
   for (int i = 0; i < DIST_N; i++) ewdls_interp_plan_free(sl->plan[i]), sl->plan[i] = NULL;
-  sl->valid = 0;
+  sl->valid = 0, sl->windowed = 0;
 }
 
 /* The lines of the slice's plans at qperp when the scan stays on it: built at the second
@@ -328,16 +339,29 @@ static const ewdls_interp_line *const *slice_lines(dist_slice *sl, double qperp)
  * the one weight 1, so the stored slice itself); error = sum_j |w_j| e_j (linear
  * propagation of the stored errors) + SAFETY max(|sum dx_j y_j|, |sum dc_j y_j|) (the
  * kd-axis interpolation estimate).  Only the stencil's kd slices are read. */
-int gamma_slice(ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plans) {
+int gamma_slice(ewdls_gamma_table *t, double kd, double qperp, ewdls_interp_plan *const **plans) {
   dist_slice *sl = t->slice;
-  if (sl->valid && sl->kd == kd) {
+  /* the hint's window (clipped to the grid) when qperp lies in the hint, else the whole grid */
+  const double glo = t->qperp_sym ? -t->node[1][t->n[1] - 1] : t->node[1][0], ghi = t->node[1][t->n[1] - 1];
+  const int windowed = t->have_range && qperp >= t->qperp_lo && qperp <= t->qperp_hi && t->qperp_lo <= ghi &&
+                       t->qperp_hi >= glo;
+  if (sl->valid && sl->kd == kd && (!sl->windowed || windowed)) {
     *plans = sl->plan;
     return EWDLS_SUCCESS;
   }
   slice_free(sl);
   if (isnan(kd)) return ewdls_status_set(EWDLS_EINVAL, "kd is NaN");
+  const double qwin[2] = {t->qperp_lo > glo ? t->qperp_lo : glo, t->qperp_hi < ghi ? t->qperp_hi : ghi};
+  /* the stored qperp rows the window's plans read errors from: the estimate is computed there
+   * alone (all rows without a window) */
+  size_t ra = 0, nra = t->n[1];
   kd_stencil st;
-  int s = kd_weights(t, kd, &st);
+  int s = EWDLS_SUCCESS;
+  if (windowed) {
+    const ewdls_interp_axis qax = {"qperp", t->n[1], t->node[1], t->qperp_sym ? EWDLS_INTERP_EVEN : EWDLS_INTERP_LINEAR};
+    s = ewdls_interp_window_nodes(&qax, qwin, &ra, &nra);
+  }
+  if (!s) s = kd_weights(t, kd, &st);
   /* The first kd of a table streams its window through one scratch window (read and divided
    * by S1 as read_rows does: the same values) instead of keeping it, so a query at one kd (the
    * usual case) touches a fifth of the memory (docs/query.md "Cost"); with
@@ -358,6 +382,7 @@ int gamma_slice(ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plan
   const int est = !(t->what & EWDLS_GAMMA_NO_ESTIMATES);
   double *v = malloc((est ? 4 : 1) * nl * sizeof *v), *e = v && est ? v + nl : NULL, *sx = e ? v + 2 * nl : NULL,
          *sc = e ? v + 3 * nl : NULL;
+  const size_t l0 = ra * t->n[2], l1 = (ra + nra) * t->n[2]; /* the estimate's elements */
   if (!v) s = ewdls_status_set(EWDLS_ENOMEM, "out of memory for the /h2 slice");
   for (int i = 0; i < DIST_N && !s; i++) {
     if (!t->val[i]) continue; /* not loaded (EWDLS_GAMMA_S2_ONLY): no plan */
@@ -368,19 +393,21 @@ int gamma_slice(ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plan
       const double *y = keep ? t->val[i] + j * nl : win + r * nl;
       const double *ey = !t->err[i] ? NULL : keep ? t->err[i] + j * nl : ewin + r * nl;
       const double w = st.w[r], aw = fabs(w), dx = st.dx[r], dc = st.dc[r];
-      if (est && w != 0.0 && (dx != 0.0 || dc != 0.0)) /* the three sums in one sweep (each in the same order) */
-        for (size_t l = 0; l < nl; l++) v[l] += w * y[l], sx[l] += dx * y[l], sc[l] += dc * y[l];
-      else {
+      if (est && w != 0.0 && (dx != 0.0 || dc != 0.0)) { /* the three sums in one sweep (each in the same order) */
+        for (size_t l = 0; l < l0; l++) v[l] += w * y[l];
+        for (size_t l = l0; l < l1; l++) v[l] += w * y[l], sx[l] += dx * y[l], sc[l] += dc * y[l];
+        for (size_t l = l1; l < nl; l++) v[l] += w * y[l];
+      } else {
         for (size_t l = 0; w != 0.0 && l < nl; l++) v[l] += w * y[l];
-        for (size_t l = 0; est && (dx != 0.0 || dc != 0.0) && l < nl; l++) sx[l] += dx * y[l], sc[l] += dc * y[l];
+        for (size_t l = l0; est && (dx != 0.0 || dc != 0.0) && l < l1; l++) sx[l] += dx * y[l], sc[l] += dc * y[l];
       }
-      for (size_t l = 0; est && ey && w != 0.0 && l < nl; l++) e[l] += aw * ey[l];
+      for (size_t l = l0; est && ey && w != 0.0 && l < l1; l++) e[l] += aw * ey[l];
     }
-    for (size_t l = 0; est && l < nl; l++) { /* fmax of two finite moduli, inline */
+    for (size_t l = l0; est && l < l1; l++) { /* fmax of two finite moduli, inline */
       const double ax = fabs(sx[l]), ac = fabs(sc[l]);
       e[l] = e[l] + SAFETY * (ax >= ac ? ax : ac);
     }
-    s = plan_slice(t, i, v, e, &sl->plan[i]);
+    s = plan_slice(t, i, v, e, windowed ? qwin : NULL, &sl->plan[i]);
   }
   free(v);
   free(win);
@@ -390,6 +417,7 @@ int gamma_slice(ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plan
     return s;
   }
   sl->valid = 1, sl->kd = kd;
+  sl->windowed = windowed, sl->wlo = qwin[0], sl->whi = qwin[1];
   t->slices_built++;
   *plans = sl->plan;
   return EWDLS_SUCCESS;
@@ -512,7 +540,7 @@ int gamma_dist_scaled_all(ewdls_gamma_table *t, double kd, double qpar, double q
   int s = need(t, EWDLS_GAMMA_DIST);
   if (s) return s;
   ewdls_interp_plan *const *p;
-  if ((s = gamma_slice(t, kd, &p))) return s;
+  if ((s = gamma_slice(t, kd, qperp, &p))) return s;
   const double x[2] = {qperp, qpar};
   const int est = !(t->what & EWDLS_GAMMA_NO_ESTIMATES);
   const ewdls_interp_plan *use[DIST_N];
@@ -610,7 +638,7 @@ int ewdls_gamma_dist_scaled(ewdls_gamma_table *t, ewdls_gamma_quantity q, double
   if (!gamma_has_quantity(t, gamma_plan_of(q)))
     return ewdls_status_set(EWDLS_EINVAL, "gamma table: loaded with S2_dist only");
   ewdls_interp_plan *const *p;
-  if ((s = gamma_slice(t, kd, &p))) return s;
+  if ((s = gamma_slice(t, kd, qperp, &p))) return s;
   const double x[2] = {qperp, qpar};
   return ewdls_interp_value_only(p[gamma_plan_of(q)], x, val);
 }

@@ -30,6 +30,8 @@ typedef struct {
 typedef struct {
   int valid;
   double kd;
+  int windowed;      /* the plans hold the Q_perp nodes of [wlo, whi] only (the hint, ewdls_gamma.h) */
+  double wlo, whi;
   ewdls_interp_plan *plan[DIST_N];
   /* A Q_par scan at one Q_perp: the plans' lines at that qperp (ewdls_interp_line, bitwise
    * the plans' own evaluation), built when a second point in a row has the same qperp. */
@@ -54,14 +56,18 @@ struct ewdls_gamma_table {
   struct ewdls_average_workspace *avg;
   self_cache *cache;                 /* changed by the eval functions: one table per thread */
   dist_slice *slice;                 /* likewise, as are val, err and have */
+  int have_range;                    /* ewdls_gamma_table_qperp_range: the hint [qperp_lo, qperp_hi] */
+  double qperp_lo, qperp_hi;
 };
 
 /* All /h2 quantities divided by S1 at one point, with errors. */
 int gamma_dist_scaled_all(ewdls_gamma_table *t, double kd, double qpar, double qperp,
                           ewdls_result out[DIST_N]);
 
-/* The 2-D plans (qperp, qpar) of the slice at kd (built on first use). */
-int gamma_slice(ewdls_gamma_table *t, double kd, ewdls_interp_plan *const **plans);
+/* The 2-D plans (qperp, qpar) of the slice at kd (built on first use) for a point at qperp:
+ * plans on the hint's window when qperp lies in it (ewdls_gamma_table_qperp_range), else (NaN:
+ * any qperp) on the whole grid. */
+int gamma_slice(ewdls_gamma_table *t, double kd, double qperp, ewdls_interp_plan *const **plans);
 
 /* 1 if the /h2 data set of plan i is loaded (all of them unless EWDLS_GAMMA_S2_ONLY). */
 static inline int gamma_has_quantity(const ewdls_gamma_table *t, int i) {

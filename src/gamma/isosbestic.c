@@ -117,7 +117,7 @@ int ewdls_gamma_isosbestic(ewdls_gamma_table *t, double kd, ewdls_gamma_scan sca
     return ewdls_status_set(EWDLS_EINVAL, "isosbestic: unknown scan %d", (int)scan);
   *out = (ewdls_gamma_crossing){0, {NAN, NAN}, NAN, NULL};
   ewdls_interp_plan *const *plans;
-  int s = gamma_slice(t, kd, &plans);
+  int s = gamma_slice(t, kd, NAN, &plans); /* a scan over the grid: the whole plans */
   if (s) return s;
   scan_fn p = {plans[gamma_plan_of(q)], fixed, scan};
   size_t m = 0;

@@ -85,6 +85,30 @@ typedef struct {
 int ewdls_interp_plan_alloc(const char *quantity, int rank, const ewdls_interp_axis *axes,
                             const double *values, const double *errors, ewdls_interp_plan **plan);
 
+/* ---- a plan restricted to a window of axis 0 ------------------------------------------
+ * A scan at one or a few values of x[0] (the /h2 tables of src/gamma at one Q_perp) reads a
+ * handful of the plan's axis-0 nodes, yet ewdls_interp_plan_alloc solves and stores the
+ * second derivatives of every node.  ewdls_interp_plan_alloc_window builds the plan for the
+ * points with x[0] in [window[0], window[1]] only: it keeps the axis-0 nodes their rules
+ * (spline, reference, stored-error window) touch, solves along axis 0 on the whole data as
+ * always, but along the other axes only on the kept nodes (the same operations on each line:
+ * every result is bitwise that of the plan of ewdls_interp_plan_alloc).  The window's ends are
+ * located as points are (refused alike: outside the grid EWDLS_ERANGE, NaN EWDLS_EINVAL;
+ * window[0] <= window[1] or EWDLS_EINVAL).  errors[] is read only at the kept nodes,
+ * ewdls_interp_window_nodes below; values[] everywhere.  A point whose axis-0 rules leave the
+ * kept nodes is refused with EWDLS_ERANGE naming the window (ewdls_interp_eval_at_n,
+ * _value_at_n, line_alloc; a line's points share its axis-0 rules).  window NULL: the whole
+ * plan (ewdls_interp_plan_alloc). */
+int ewdls_interp_plan_alloc_window(const char *quantity, int rank, const ewdls_interp_axis *axes,
+                                   const double *values, const double *errors, const double window[2],
+                                   ewdls_interp_plan **plan);
+
+/* The nodes of axis (indices into axis->x as given, first .. first+count-1; for an
+ * EWDLS_INTERP_EVEN axis the stored non-negative nodes) at which a plan with this axis as
+ * axis 0 and this window reads errors[]: what a caller must fill.  Same refusals as
+ * ewdls_interp_plan_alloc_window. */
+int ewdls_interp_window_nodes(const ewdls_interp_axis *axis, const double window[2], size_t *first, size_t *count);
+
 /* Read data set `path` of a database with its axes (attribute "axes") and, if it
  * exists, its error data set path + "_err", and build the plan.  scales[k] is the
  * scale of axis k (NULL: all linear).  Axis names are the last path components of

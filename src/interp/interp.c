@@ -42,8 +42,12 @@ struct ewdls_interp_plan {
   char quantity[128];
   int rank;
   axis_t ax[EWDLS_INTERP_MAX_RANK];
-  size_t ntot;
+  size_t ntot; /* elements of one block: nrow x stride[0] */
   size_t stride[EWDLS_INTERP_MAX_RANK];
+  /* The axis-0 nodes kept, row0 .. row0+nrow-1 (all of them but for
+   * ewdls_interp_plan_alloc_window), and that function's window (for messages). */
+  size_t row0, nrow;
+  double win[2];
   double *coef; /* 2^rank blocks of ntot: block S = second derivatives along the axes in S */
   double *err;  /* NULL or ntot stored errors */
   unsigned long long axes_id; /* fingerprint of the axes (axes_fingerprint) */
@@ -181,49 +185,28 @@ static int axis_init(axis_t *a, const ewdls_interp_axis *in, int k, const char *
   return EWDLS_SUCCESS;
 }
 
-/* Second derivatives M of the spline through the line y[j*s], j = 0..n-1, written
- * to M[j*s]; scratch holds n doubles. */
-static void axis_second_derivatives(const axis_t *a, const double *y, size_t s, double *M, double *scratch) {
-  size_t n = a->n;
-  const double *u = a->u;
-  if (n <= 2) {
-    for (size_t j = 0; j < n; j++) M[j * s] = 0.0;
-    return;
-  }
-  if (n == 3) { /* the parabola: M = 2 f[u0, u1, u2] */
-    double h0 = u[1] - u[0], h1 = u[2] - u[1];
-    double c = 2.0 * ((y[2 * s] - y[s]) / h1 - (y[s] - y[0]) / h0) / (h0 + h1);
-    for (size_t j = 0; j < 3; j++) M[j * s] = c;
-    return;
-  }
-  size_t m = n - 2;
-  double *d = scratch;
-  for (size_t r = 0; r < m; r++) {
-    size_t i = r + 1;
-    double hm = u[i] - u[i - 1], hp = u[i + 1] - u[i];
-    double rhs = 6.0 * ((y[(i + 1) * s] - y[i * s]) / hp - (y[i * s] - y[(i - 1) * s]) / hm);
-    d[r] = (rhs - (r > 0 ? a->sub[r] * d[r - 1] : 0.0)) * a->dinv[r];
-  }
-  for (size_t r = m - 1; r-- > 0;) d[r] -= a->cp[r] * d[r + 1];
-  for (size_t r = 0; r < m; r++) M[(r + 1) * s] = d[r];
-  double h0 = u[1] - u[0], h1 = u[2] - u[1];
-  M[0] = ((h0 + h1) * d[0] - h0 * d[1]) / h1;
-  double hl = u[n - 1] - u[n - 2], hk = u[n - 2] - u[n - 3];
-  M[(n - 1) * s] = ((hl + hk) * d[m - 1] - hl * d[m - 2]) / hk;
-}
-
-/* axis_second_derivatives of nl <= BATCH lines at once: line l is y[l ls + j s], its result
- * M[l ls + j s]; scratch holds BATCH n doubles.  Each line's arithmetic is that of
- * axis_second_derivatives, the same operations in the same order (bitwise the same M); the
- * lines only share the loops, so that the processor overlaps their elimination chains (each
- * step of the Thomas algorithm waits for the one before, docs/query.md "Cost"). */
+/* The second derivatives M of the not-a-knot splines through nl <= BATCH lines at once:
+ * line l is y[l ls + j s], j = 0..n-1, and its M at the nodes j = j0 .. j0+nj-1 is written to
+ * M[l mls + (j - j0) s] (all nodes: j0 = 0, nj = n; ewdls_interp_plan_alloc_window keeps
+ * fewer); scratch holds BATCH n doubles.  Each line's arithmetic is the same operations in
+ * the same order whatever the other lines, j0 and nj are (bitwise the same M); the lines only
+ * share the loops, so that the processor overlaps their elimination chains (each step of the
+ * Thomas algorithm waits for the one before, docs/query.md "Cost"). */
 #define BATCH 8
 static void axis_second_derivatives_batch(const axis_t *a, const double *y, size_t s, size_t ls, size_t nl, double *M,
-                                          double *scratch) {
+                                          size_t mls, size_t j0, size_t nj, double *scratch) {
   const size_t n = a->n;
   const double *u = a->u;
-  if (n <= 3) {
-    for (size_t l = 0; l < nl; l++) axis_second_derivatives(a, y + l * ls, s, M + l * ls, scratch);
+  if (n <= 3) { /* n <= 2: the line, M = 0; n = 3: the parabola, M = 2 f[u0, u1, u2] */
+    for (size_t l = 0; l < nl; l++) {
+      const double *yl = y + l * ls;
+      double c = 0.0;
+      if (n == 3) {
+        const double h0 = u[1] - u[0], h1 = u[2] - u[1];
+        c = 2.0 * ((yl[2 * s] - yl[s]) / h1 - (yl[s] - yl[0]) / h0) / (h0 + h1);
+      }
+      for (size_t j = j0; j < j0 + nj; j++) M[l * mls + (j - j0) * s] = c;
+    }
     return;
   }
   const size_t m = n - 2;
@@ -240,16 +223,94 @@ static void axis_second_derivatives_batch(const axis_t *a, const double *y, size
   for (size_t r = m - 1; r-- > 0;)
     for (size_t l = 0; l < nl; l++) d[r * BATCH + l] -= a->cp[r] * d[(r + 1) * BATCH + l];
   const double h0 = u[1] - u[0], h1 = u[2] - u[1], hl = u[n - 1] - u[n - 2], hk = u[n - 2] - u[n - 3];
+  const size_t jend = j0 + nj;
   for (size_t l = 0; l < nl; l++) {
-    double *Ml = M + l * ls;
-    for (size_t r = 0; r < m; r++) Ml[(r + 1) * s] = d[r * BATCH + l];
-    Ml[0] = ((h0 + h1) * d[l] - h0 * d[BATCH + l]) / h1;
-    Ml[(n - 1) * s] = ((hl + hk) * d[(m - 1) * BATCH + l] - hl * d[(m - 2) * BATCH + l]) / hk;
+    double *Ml = M + l * mls; /* node j at Ml[(j - j0) s] */
+    for (size_t j = j0 > 1 ? j0 : 1; j < jend && j < n - 1; j++) Ml[(j - j0) * s] = d[(j - 1) * BATCH + l];
+    if (j0 == 0) Ml[0] = ((h0 + h1) * d[l] - h0 * d[BATCH + l]) / h1;
+    if (jend == n) Ml[(n - 1 - j0) * s] = ((hl + hk) * d[(m - 1) * BATCH + l] - hl * d[(m - 2) * BATCH + l]) / hk;
   }
 }
 
-int ewdls_interp_plan_alloc(const char *quantity, int rank, const ewdls_interp_axis *axes,
-                            const double *values, const double *errors, ewdls_interp_plan **plan) {
+/* dst = the second derivatives along axis d of src: both C-order arrays of `total` elements
+ * with the plan's strides; along axis d the nodes j0 .. j0+nj-1 of every line are written
+ * (dst holds nj nodes along d, src all of them; j0 = 0, nj = n for a whole block). */
+static void apply_axis(const ewdls_interp_plan *p, int d, const double *src, double *dst, size_t total, size_t j0,
+                       size_t nj, double *scratch) {
+  const axis_t *a = &p->ax[d];
+  const size_t st = p->stride[d], block = a->n * st;
+  if (st == 1) /* the last axis: lines are whole blocks, BATCH of them at a time */
+    for (size_t o = 0, oo = 0; o < total; o += BATCH * block, oo += BATCH * nj) {
+      const size_t nl = (total - o) / block < BATCH ? (total - o) / block : BATCH;
+      axis_second_derivatives_batch(a, src + o, 1, block, nl, dst + oo, nj, j0, nj, scratch);
+    }
+  else /* lines of the same block are neighbours in memory */
+    for (size_t o = 0, oo = 0; o < total; o += block, oo += nj * st)
+      for (size_t in = 0; in < st; in += BATCH)
+        axis_second_derivatives_batch(a, src + o + in, st, 1, st - in < BATCH ? st - in : BATCH, dst + oo + in, 1, j0,
+                                      nj, scratch);
+}
+
+static int locate(const ewdls_interp_plan *p, const axis_t *a, double x, size_t *cell, double *uout);
+static void window(size_t n, size_t i, size_t width, size_t *j0, size_t *m);
+
+/* The axis-0 nodes row0 .. row0+nrow-1 that the points with x[0] in window[] read: the
+ * union, over the cells those points fall in, of the spline's nodes i, i+1, the reference
+ * rule's window and the stored-error window (locate_axis); the windows move monotonically
+ * with the cell, so the union runs from the lowest cell's to the highest cell's.  window
+ * NULL: every node. */
+static int window_rows(const ewdls_interp_plan *p, const double *win, size_t *row0, size_t *nrow) {
+  const axis_t *a = &p->ax[0];
+  *row0 = 0, *nrow = a->n;
+  if (!win) return EWDLS_SUCCESS;
+  size_t c[2];
+  for (int e = 0; e < 2; e++) {
+    double u;
+    int s = locate(p, a, win[e], &c[e], &u);
+    if (s) return s;
+  }
+  if (!(win[0] <= win[1]))
+    return ewdls_status_set(EWDLS_EINVAL, "%s: the window [%.10g, %.10g] of %s is empty", p->quantity, win[0], win[1],
+                            a->name);
+  if (a->n == 1) return EWDLS_SUCCESS;
+  const size_t ilo = c[0] < c[1] ? c[0] : c[1], ihi = c[0] < c[1] ? c[1] : c[0]; /* decreasing axes swap them */
+  size_t j, m, j4, m4;
+  window(a->n, ilo, EWDLS_INTERP_REF_NODES, &j, &m);
+  window(a->n, ilo, 4, &j4, &m4);
+  size_t lo = j < j4 ? j : j4;
+  if (ilo < lo) lo = ilo;
+  window(a->n, ihi, EWDLS_INTERP_REF_NODES, &j, &m);
+  window(a->n, ihi, 4, &j4, &m4);
+  size_t hi = j + m > j4 + m4 ? j + m : j4 + m4; /* one past the last */
+  if (ihi + 2 > hi) hi = ihi + 2;
+  *row0 = lo, *nrow = hi - lo;
+  return EWDLS_SUCCESS;
+}
+
+int ewdls_interp_window_nodes(const ewdls_interp_axis *axis, const double win[2], size_t *first, size_t *count) {
+  if (!axis || !win || !first || !count)
+    return ewdls_status_set(EWDLS_EINVAL, "interpolation: no axis, window or output");
+  ewdls_interp_plan *p = calloc(1, sizeof *p); /* an axis-0 of its own, for locate and its messages */
+  if (!p) return ewdls_status_set(EWDLS_ENOMEM, "interpolation: out of memory");
+  snprintf(p->quantity, sizeof p->quantity, "interpolation");
+  p->rank = 1;
+  size_t r0 = 0, nr = 0;
+  int s = axis_init(&p->ax[0], axis, 0, p->quantity);
+  if (!s) s = window_rows(p, win, &r0, &nr);
+  if (!s && p->ax[0].even) { /* internal node k is the caller's |k - (nuser - 1)| */
+    const size_t off = p->ax[0].nuser - 1, k0 = r0, k1 = r0 + nr - 1;
+    const size_t a = k0 > off ? k0 - off : off - k0, b = k1 > off ? k1 - off : off - k1;
+    size_t lo = a < b ? a : b, hi = a < b ? b : a;
+    if (k0 <= off && off <= k1) lo = 0;
+    r0 = lo, nr = hi - lo + 1;
+  }
+  if (!s) *first = r0, *count = nr;
+  ewdls_interp_plan_free(p);
+  return s;
+}
+
+static int plan_build(const char *quantity, int rank, const ewdls_interp_axis *axes, const double *values,
+                      const double *errors, const double *win, ewdls_interp_plan **plan) {
   *plan = NULL;
   const char *q = (quantity && *quantity) ? quantity : "interpolation";
   if (rank < 1 || rank > EWDLS_INTERP_MAX_RANK)
@@ -260,39 +321,47 @@ int ewdls_interp_plan_alloc(const char *quantity, int rank, const ewdls_interp_a
   snprintf(p->quantity, sizeof p->quantity, "%s", q);
   p->rank = rank;
   int s = EWDLS_SUCCESS;
-  double *scratch = NULL;
-  size_t nmax = 1;
-  p->ntot = 1;
+  double *scratch = NULL, *full = NULL;
+  size_t nmax = 1, N = 1;
   for (int k = 0; k < rank; k++) {
     if ((s = axis_init(&p->ax[k], &axes[k], k, q))) goto fail;
-    if (p->ntot > ((size_t)-1) / 16 / p->ax[k].n) {
+    if (N > ((size_t)-1) / 16 / p->ax[k].n) {
       s = ewdls_status_set(EWDLS_EINVAL, "%s: grid too large", q);
       goto fail;
     }
-    p->ntot *= p->ax[k].n;
+    N *= p->ax[k].n;
     if (p->ax[k].n > nmax) nmax = p->ax[k].n;
   }
   for (int k = rank; k-- > 0;) p->stride[k] = (k == rank - 1) ? 1 : p->stride[k + 1] * p->ax[k + 1].n;
-  const size_t N = p->ntot, nsub = (size_t)1 << rank;
-  p->coef = malloc(nsub * N * sizeof *p->coef);
+  if ((s = window_rows(p, win, &p->row0, &p->nrow))) goto fail;
+  const int part = p->nrow < p->ax[0].n; /* a window that keeps every node is the whole plan */
+  if (part) p->win[0] = win[0], p->win[1] = win[1];
+  const size_t s0 = p->stride[0], B = p->nrow * s0, nsub = (size_t)1 << rank, rlo = p->row0, rhi = p->row0 + p->nrow;
+  p->ntot = B;
+  p->coef = malloc(nsub * B * sizeof *p->coef);
   scratch = malloc(BATCH * nmax * sizeof *scratch);
-  if (!p->coef || !scratch) {
+  /* block 0 on every axis-0 node: the axis-0 solve needs them all (a scratch copy when only
+   * some are kept) */
+  full = part ? malloc(N * sizeof *full) : p->coef;
+  if (!p->coef || !scratch || !full) {
     s = ewdls_status_set(EWDLS_ENOMEM, "%s: out of memory", q);
     goto fail;
   }
   if (errors) {
-    p->err = malloc(N * sizeof *p->err);
+    p->err = malloc(B * sizeof *p->err);
     if (!p->err) {
       s = ewdls_status_set(EWDLS_ENOMEM, "%s: out of memory", q);
       goto fail;
     }
   }
   /* Copy (and mirror along even axes): internal node index -> caller's index, by an odometer
-   * over the internal indices (last axis fastest) and the caller's strides. */
+   * over the internal indices (last axis fastest) and the caller's strides; the errors at the
+   * kept axis-0 nodes only. */
   size_t ustride[EWDLS_INTERP_MAX_RANK], idx[EWDLS_INTERP_MAX_RANK] = {0};
   for (int k = rank; k-- > 0;) ustride[k] = k == rank - 1 ? 1 : ustride[k + 1] * p->ax[k + 1].nuser;
   for (size_t i = 0; i < N; i++) {
     size_t src = 0;
+    const int kept = idx[0] >= rlo && idx[0] < rhi;
     for (int k = 0; k < rank; k++) {
       const axis_t *a = &p->ax[k];
       const size_t j = idx[k];
@@ -303,43 +372,49 @@ int ewdls_interp_plan_alloc(const char *quantity, int rank, const ewdls_interp_a
       s = ewdls_status_set(EWDLS_EINVAL, "%s: data value %zu is not finite", q, src);
       goto fail;
     }
-    p->coef[i] = values[src];
-    if (errors) {
+    full[i] = values[src];
+    if (errors && kept) {
       if (errors[src] < 0) {
         s = ewdls_status_set(EWDLS_EINVAL, "%s: error value %zu is negative", q, src);
         goto fail;
       }
-      p->err[i] = errors[src]; /* NaN kept: unknown error */
+      p->err[i - rlo * s0] = errors[src]; /* NaN kept: unknown error */
     }
   }
-  /* Block S = second derivatives along every axis in S: apply the 1-D operator
-   * along the highest axis of S to block S minus that axis (computed before). */
+  if (part) memcpy(p->coef, full + rlo * s0, B * sizeof *p->coef);
+  /* Block S = second derivatives along every axis in S: apply the 1-D operator along the
+   * highest axis d of S to block S minus that axis (computed before).  S = {0} (d = 0) from
+   * block 0 on every node, keeping the kept nodes; every other S along an axis d > 0, line by
+   * line on the kept nodes alone. */
   for (size_t S = 1; S < nsub; S++) {
     int d = 0;
     for (int k = 0; k < rank; k++)
       if (S & ((size_t)1 << k)) d = k;
-    const double *src = p->coef + (S & ~((size_t)1 << d)) * N;
-    double *dst = p->coef + S * N;
-    const size_t n = p->ax[d].n, st = p->stride[d], block = n * st;
-    if (st == 1) /* the last axis: lines are whole blocks, BATCH of them at a time */
-      for (size_t o = 0; o < N; o += BATCH * block) {
-        const size_t nl = (N - o) / block < BATCH ? (N - o) / block : BATCH;
-        axis_second_derivatives_batch(&p->ax[d], src + o, 1, block, nl, dst + o, scratch);
-      }
-    else /* lines of the same block are neighbours in memory */
-      for (size_t o = 0; o < N; o += block)
-        for (size_t in = 0; in < st; in += BATCH)
-          axis_second_derivatives_batch(&p->ax[d], src + o + in, st, 1, st - in < BATCH ? st - in : BATCH, dst + o + in,
-                                        scratch);
+    double *dst = p->coef + S * B;
+    if (d == 0) apply_axis(p, 0, full, dst, N, rlo, p->nrow, scratch);
+    else apply_axis(p, d, p->coef + (S & ~((size_t)1 << d)) * B, dst, B, 0, p->ax[d].n, scratch);
   }
+  if (part) free(full);
   free(scratch);
   p->axes_id = axes_fingerprint(p);
   *plan = p;
   return EWDLS_SUCCESS;
 fail:
+  if (full != p->coef) free(full);
   free(scratch);
   ewdls_interp_plan_free(p);
   return s;
+}
+
+int ewdls_interp_plan_alloc(const char *quantity, int rank, const ewdls_interp_axis *axes, const double *values,
+                            const double *errors, ewdls_interp_plan **plan) {
+  return plan_build(quantity, rank, axes, values, errors, NULL, plan);
+}
+
+int ewdls_interp_plan_alloc_window(const char *quantity, int rank, const ewdls_interp_axis *axes,
+                                   const double *values, const double *errors, const double win[2],
+                                   ewdls_interp_plan **plan) {
+  return plan_build(quantity, rank, axes, values, errors, win, plan);
 }
 
 /* Locate x on axis a: cell index i (0 <= i <= n-2, or 0 for n = 1) and the mapped
@@ -447,19 +522,19 @@ static double tensor_sum(const ewdls_interp_plan *p, const rule_t *const *rules)
   const int R = p->rank;
   if (R == 1) {
     const rule_t *r0 = rules[0];
-    const size_t s0 = p->stride[0], N = p->ntot;
+    const size_t s0 = p->stride[0], N = p->ntot, row0 = p->row0;
     double sum = 0.0;
-    for (int a = 0; a < r0->m; a++) sum += r0->wt[a] * p->coef[r0->bit[a] * N + r0->node[a] * s0];
+    for (int a = 0; a < r0->m; a++) sum += r0->wt[a] * p->coef[r0->bit[a] * N + (r0->node[a] - row0) * s0];
     return sum;
   }
   if (R == 2) {
     const rule_t *r0 = rules[0], *r1 = rules[1];
-    const size_t s0 = p->stride[0], s1 = p->stride[1], N = p->ntot;
+    const size_t s0 = p->stride[0], s1 = p->stride[1], N = p->ntot, row0 = p->row0;
     size_t off1[EWDLS_INTERP_REF_NODES];
     for (int b = 0; b < r1->m; b++) off1[b] = ((size_t)r1->bit[b] << 1) * N + r1->node[b] * s1;
     double sum = 0.0;
     for (int a = 0; a < r0->m; a++) {
-      const double w0 = r0->wt[a], *c = p->coef + r0->bit[a] * N + r0->node[a] * s0;
+      const double w0 = r0->wt[a], *c = p->coef + r0->bit[a] * N + (r0->node[a] - row0) * s0;
       for (int b = 0; b < r1->m; b++) sum += w0 * r1->wt[b] * c[off1[b]];
     }
     return sum;
@@ -471,7 +546,7 @@ static double tensor_sum(const ewdls_interp_plan *p, const rule_t *const *rules)
     double wt = 1.0;
     for (int k = 0; k < R; k++) {
       const rule_t *r = rules[k];
-      off += r->node[idx[k]] * p->stride[k];
+      off += (r->node[idx[k]] - (k == 0 ? p->row0 : 0)) * p->stride[k];
       blk |= (size_t)r->bit[idx[k]] << k;
       wt *= r->wt[idx[k]];
     }
@@ -488,7 +563,7 @@ static double tensor_sum(const ewdls_interp_plan *p, const rule_t *const *rules)
   static void tensor_sum_w##W(const ewdls_interp_plan *const *plans, const rule_t *r0, const rule_t *r1,      \
                               double *sums) {                                                                 \
     const ewdls_interp_plan *p = plans[0];                                                                    \
-    const size_t s0 = p->stride[0], s1 = p->stride[1], N = p->ntot;                                           \
+    const size_t s0 = p->stride[0], s1 = p->stride[1], N = p->ntot, row0 = p->row0;                           \
     size_t off1[EWDLS_INTERP_REF_NODES];                                                                      \
     for (int b = 0; b < r1->m; b++) off1[b] = ((size_t)r1->bit[b] << 1) * N + r1->node[b] * s1;               \
     const double *c[W];                                                                                       \
@@ -496,7 +571,7 @@ static double tensor_sum(const ewdls_interp_plan *p, const rule_t *const *rules)
     for (size_t q = 0; q < (W); q++) c[q] = plans[q]->coef, acc[q] = 0.0;                                     \
     for (int a = 0; a < r0->m; a++) {                                                                         \
       const double w0 = r0->wt[a];                                                                            \
-      const size_t base = r0->bit[a] * N + r0->node[a] * s0;                                                  \
+      const size_t base = r0->bit[a] * N + (r0->node[a] - row0) * s0;                                         \
       for (int b = 0; b < r1->m; b++) {                                                                       \
         const double w = w0 * r1->wt[b];                                                                      \
         const size_t off = base + off1[b];                                                                    \
@@ -515,13 +590,15 @@ TENSOR_SUM_W(8)
 #undef TENSOR_SUM_W
 _Static_assert(EWDLS_INTERP_MAX_PLANS == 8, "tensor_sum_n has loops for 2 .. 8 plans");
 
-/* tensor_sum of n plans on the same axes (same ntot and strides) at once: sums[q] is bitwise
+/* tensor_sum of n plans on the same axes at once: sums[q] is bitwise
  * tensor_sum(plans[q], rules) (the same weight products, the same terms in the same order, one
  * accumulator per plan), the n accumulations interleaved.  Each sum is a chain of dependent
  * additions; interleaving n of them lets the processor overlap them instead of waiting for
  * each addition in turn. */
 static void tensor_sum_n(const ewdls_interp_plan *const *plans, size_t n, const rule_t *const *rules, double *sums) {
-  if (plans[0]->rank == 2)
+  int same = 1; /* the loops of tensor_sum_w take plans[0]'s block size and kept nodes for all */
+  for (size_t q = 1; q < n; q++) same = same && plans[q]->row0 == plans[0]->row0 && plans[q]->ntot == plans[0]->ntot;
+  if (plans[0]->rank == 2 && same)
     switch (n) {
     case 2: tensor_sum_w2(plans, rules[0], rules[1], sums); return;
     case 3: tensor_sum_w3(plans, rules[0], rules[1], sums); return;
@@ -603,10 +680,10 @@ static const rule_t *g_rule(const ewdls_interp_point *pt, int X) {
 }
 
 static double g0(const ewdls_interp_plan *p, const rule_t *r0, size_t j, unsigned bit1) {
-  const size_t N = p->ntot, s0 = p->stride[0];
+  const size_t N = p->ntot, s0 = p->stride[0], row0 = p->row0;
   const double *c = p->coef + ((size_t)bit1 << 1) * N + j * p->stride[1];
   double acc = 0.0;
-  for (int a = 0; a < r0->m; a++) acc += r0->wt[a] * c[r0->bit[a] * N + r0->node[a] * s0];
+  for (int a = 0; a < r0->m; a++) acc += r0->wt[a] * c[r0->bit[a] * N + (r0->node[a] - row0) * s0];
   return acc;
 }
 
@@ -670,7 +747,7 @@ static double stored_error(const ewdls_interp_plan *p, const ewdls_interp_line *
   size_t idx[EWDLS_INTERP_MAX_RANK] = {0};
   for (;;) {
     size_t off = 0;
-    for (int k = 0; k < R; k++) off += (pt->ax[k].je + idx[k]) * p->stride[k];
+    for (int k = 0; k < R; k++) off += (pt->ax[k].je + idx[k] - (k == 0 ? p->row0 : 0)) * p->stride[k];
     const double e = p->err[off];
     if (isnan(e)) enan = 1;
     else if (e > emax) emax = e;
@@ -681,8 +758,29 @@ static double stored_error(const ewdls_interp_plan *p, const ewdls_interp_line *
   return enan ? NAN : emax;
 }
 
+/* The nodes of rule r lie in [lo, hi). */
+static int rule_within(const rule_t *r, size_t lo, size_t hi) {
+  for (int b = 0; b < r->m; b++)
+    if (r->node[b] < lo || r->node[b] >= hi) return 0;
+  return 1;
+}
+
+/* The point's axis-0 rules read only the nodes the plan kept (ewdls_interp_plan_alloc_window). */
+static int within_window(const ewdls_interp_plan *p, const ewdls_interp_point *pt) {
+  if (p->nrow == p->ax[0].n) return EWDLS_SUCCESS; /* the whole plan */
+  const size_t lo = p->row0, hi = p->row0 + p->nrow;
+  int ok = rule_within(&pt->ax[0].sp, lo, hi);
+  if (ok && pt->estimate)
+    ok = rule_within(&pt->ax[0].lg, lo, hi) && rule_within(&pt->ax[0].spc, lo, hi) &&
+         rule_within(&pt->ax[0].lgc, lo, hi) && pt->ax[0].je >= lo && pt->ax[0].je + pt->ax[0].me <= hi;
+  if (ok) return EWDLS_SUCCESS;
+  return ewdls_status_set(EWDLS_ERANGE, "%s: %s = %.10g is outside the window [%.10g, %.10g] the plan was built for",
+                          p->quantity, p->ax[0].name, pt->x[0], p->win[0], p->win[1]);
+}
+
 /* The arguments of the _at_n evaluations: plans, point and output present, at most
- * EWDLS_INTERP_MAX_PLANS plans, each on the point's axes. */
+ * EWDLS_INTERP_MAX_PLANS plans, each on the point's axes and, if built for a window, with the
+ * point inside it. */
 static int check_plans(const ewdls_interp_plan *const *plans, size_t n, const ewdls_interp_point *pt,
                        const void *out) {
   if (!plans || !pt || !out || n > EWDLS_INTERP_MAX_PLANS)
@@ -691,6 +789,7 @@ static int check_plans(const ewdls_interp_plan *const *plans, size_t n, const ew
   for (size_t q = 0; q < n; q++) {
     if (!plans[q]) return ewdls_status_set(EWDLS_EINVAL, "interpolation: no plan");
     int s = same_axes(plans[q], pt);
+    if (!s) s = within_window(plans[q], pt);
     if (s) return s;
   }
   return EWDLS_SUCCESS;
@@ -754,6 +853,8 @@ int ewdls_interp_line_alloc(const ewdls_interp_plan *p, double x0, ewdls_interp_
   if (!l) return ewdls_status_set(EWDLS_ENOMEM, "%s: out of memory for a line", p->quantity);
   l->plan = p, l->x0 = x0, l->n1 = p->ax[1].n;
   int s = locate_axis(p, 0, x0, 1, &l->at);
+  l->at.rank = 2, l->at.estimate = 1;
+  if (!s) s = within_window(p, &l->at); /* every point of the line has these axis-0 rules */
   const size_t n1 = l->n1;
   const size_t ncell = n1 > 1 ? n1 - 1 : 1;
   if (!s && (!(l->g = malloc(G_N * 2 * n1 * sizeof *l->g)) || (p->err && !(l->emax = malloc(n1 * sizeof *l->emax))) ||
@@ -776,7 +877,7 @@ int ewdls_interp_line_alloc(const ewdls_interp_plan *p, double x0, ewdls_interp_
     double emax = 0.0;
     int enan = 0;
     for (size_t i = l->at.ax[0].je; i < l->at.ax[0].je + l->at.ax[0].me; i++) {
-      const double e = p->err[i * p->stride[0] + j * p->stride[1]];
+      const double e = p->err[(i - p->row0) * p->stride[0] + j * p->stride[1]];
       if (isnan(e)) enan = 1;
       else if (e > emax) emax = e;
     }
