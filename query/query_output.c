@@ -75,20 +75,28 @@ int query_h2_bounds(const ewdls_db *db, query_h2_bound *b) {
   double *v[5] = {&b->h_par, &b->h_perp, &b->h_i, &b->h_r, &b->s2_dist};
   for (int i = 0; i < 5; i++)
     if (ewdls_db_get_attr_double(db, paths[i], "max_abs_err", v[i]) != EWDLS_SUCCESS || !(*v[i] >= 0)) *v[i] = NAN;
+  b->s1_kd = NAN, b->s1 = NAN;
   ewdls_status_clear();
   return EWDLS_SUCCESS;
 }
 
-void query_dist_add_bound(const query_h2_bound *b, double kd, ewdls_gamma_dist *d) {
-  const double s1 = exp(-0.5 * kd); /* S1 = exp(-kappa a), kd = kappa d = 2 kappa a */
+/* S1 = exp(-kappa a) at kd (kd = kappa d = 2 kappa a), computed once per kd: the same double
+ * at every point of a scan. */
+static double bound_s1(query_h2_bound *b, double kd) {
+  if (!(b->s1_kd == kd)) b->s1 = exp(-0.5 * kd), b->s1_kd = kd;
+  return b->s1;
+}
+
+void query_dist_add_bound(query_h2_bound *b, double kd, ewdls_gamma_dist *d) {
+  const double s1 = bound_s1(b, kd);
   d->h_par.err += b->h_par / s1, d->h_perp.err += b->h_perp / s1;
   d->h_i.err += b->h_i / s1, d->h_r.err += b->h_r / s1;
   d->s2_dist.err += b->s2_dist / s1;
 }
 
-void query_gamma_add_bound(const query_h2_bound *b, double kd, double qpar, double qperp, double phi,
+void query_gamma_add_bound(query_h2_bound *b, double kd, double qpar, double qperp, double phi,
                            ewdls_gamma_parts *o) {
-  const double s1 = exp(-0.5 * kd);
+  const double s1 = bound_s1(b, kd);
   const double w_par = qpar * qpar, w_perp = 0.25 * kd * kd + qperp * qperp; /* ewdls_gamma.h */
   const double e2 = (w_par * (b->h_par + fabs(o->self.g1_par.val) * b->s2_dist) +
                      w_perp * (b->h_perp + fabs(o->self.g1_perp.val) * b->s2_dist) + 0.5 * kd * qpar * b->h_i +

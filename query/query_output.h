@@ -48,6 +48,7 @@ unsigned query_gamma_error_flags(const ewdls_cli_output *out);
  * data set without the attribute gives NaN (unknown). */
 typedef struct {
   double h_par, h_perp, h_i, h_r, s2_dist;
+  double s1_kd, s1; /* S1 at the last kd the bound was added at (a scan has one kd) */
 } query_h2_bound;
 int query_h2_bounds(const ewdls_db *db, query_h2_bound *b);
 
@@ -61,8 +62,8 @@ int query_h2_bounds(const ewdls_db *db, query_h2_bound *b);
  * fall with S1 towards large kd) it exceeds the per-point error by orders of magnitude,
  * which is why the table keeps at least 3 significant digits; --errors reads the
  * per-point errors. */
-void query_gamma_add_bound(const query_h2_bound *b, double kd, double qpar, double qperp, double phi,
+void query_gamma_add_bound(query_h2_bound *b, double kd, double qpar, double qperp, double phi,
                            ewdls_gamma_parts *o);
-void query_dist_add_bound(const query_h2_bound *b, double kd, ewdls_gamma_dist *d);
+void query_dist_add_bound(query_h2_bound *b, double kd, ewdls_gamma_dist *d);
 
 #endif

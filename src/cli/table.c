@@ -314,8 +314,8 @@ static int display_width(const char *s) {
   return w;
 }
 
-/* A line of the table format, built in memory and written with one fwrite (a 10,000-row
- * table has 40,000 cells, docs/query.md "Cost"). */
+/* Lines of the table format, built in memory and written a block of lines per fwrite (a
+ * 10,000-row table has 40,000 cells and 10,000 lines, docs/query.md "Cost"). */
 typedef struct {
   char *buf;
   size_t len, cap;
@@ -332,7 +332,8 @@ static int line_room(line_buf *l, size_t more) {
   return 1;
 }
 
-/* s (n bytes, sw columns wide) right-aligned in width columns, two spaces before unless first. */
+/* s (n bytes, sw columns wide) right-aligned in width columns, two spaces before unless first
+ * (appended to the lines in the buffer). */
 static int pad_append(line_buf *l, int first, int width, const char *s, size_t n, int sw) {
   const int pad = width - sw;
   if (!line_room(l, 2 + (pad > 0 ? (size_t)pad : 0) + n)) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for output table");
@@ -343,11 +344,16 @@ static int pad_append(line_buf *l, int first, int width, const char *s, size_t n
   return EWDLS_SUCCESS;
 }
 
-/* Write the line with its newline, and empty it. */
-static void line_flush(line_buf *l, FILE *f) {
-  fwrite(l->buf, 1, l->len, f);
-  fputc('\n', f);
-  l->len = 0;
+/* Lines are written once LINE_BLOCK bytes of them are in the buffer (and at the end): the
+ * stdio calls and their locking per line cost more than the copy (docs/query.md "Cost"). */
+#define LINE_BLOCK 65536
+
+/* End the line with its newline; write the buffer when it holds a block, or when last. */
+static int line_end(line_buf *l, FILE *f, int last) {
+  if (!line_room(l, 1)) return ewdls_status_set(EWDLS_ENOMEM, "out of memory for output table");
+  l->buf[l->len++] = '\n';
+  if (last || l->len >= LINE_BLOCK) fwrite(l->buf, 1, l->len, f), l->len = 0;
+  return EWDLS_SUCCESS;
 }
 
 /* The formatted cells of the table format, kept from the pass that measures the widths to
@@ -439,7 +445,7 @@ static int print_table(const ewdls_cli_table *t, FILE *f) {
       }
       first = 0;
     }
-    if (!s) line_flush(&line, f);
+    if (!s) s = line_end(&line, f, i == t->nrows);
   }
   free(line.buf);
   free(cs.pool), free(cs.at);

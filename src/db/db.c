@@ -162,13 +162,22 @@ static int open_type(hid_t file, const char *path, H5O_type_t *type) {
 }
 
 /* Does `path` exist in `file`?  1 (and *type set), 0 if not, -1 on an HDF5 failure
- * (which, for a file that opened, means corrupted metadata).  Walks the path one
- * component at a time because H5Lexists fails on a missing intermediate group. */
+ * (which, for a file that opened, means corrupted metadata).  An object that opens exists
+ * (every intermediate component resolved to a group on the way): one traversal, the
+ * common case (a gamma query makes some 50 of these look-ups, docs/query.md "Cost").
+ * Otherwise the path is walked one component at a time, because H5Lexists fails on a
+ * missing intermediate group, to tell a missing object (0) from a failure (-1). */
 static int object_type(hid_t file, const char *path, H5O_type_t *type) {
   if (strcmp(path, "/") == 0) {
     if (type) *type = H5O_TYPE_GROUP;
     return 1;
   }
+  H5O_type_t found;
+  if (open_type(file, path, &found) == 1) {
+    if (type) *type = found;
+    return 1;
+  }
+  H5Eclear2(H5E_DEFAULT);
   char buf[MAX_PATH_LEN];
   size_t len = strlen(path);
   if (len >= sizeof buf) return 0;

@@ -438,13 +438,16 @@ static int locate(const ewdls_interp_plan *p, const axis_t *a, double x, size_t 
   if (n >= 2) {
     if (u <= a->u[0]) u = a->u[0];
     if (u >= a->u[n - 1]) u = a->u[n - 1];
-    size_t lo = 0, hi = n - 1; /* invariant u[lo] <= u <= u[hi] */
-    while (hi - lo > 1) {
-      size_t mid = lo + (hi - lo) / 2;
-      if (a->u[mid] <= u) lo = mid;
-      else hi = mid;
+    /* the last node of u[0 .. n-2] at or below u (u[0] <= u): the cell.  Halving without a
+     * branch on the data (a conditional move; a scan's points otherwise cost a mispredicted
+     * jump per halving): the candidates base[0 .. len) always hold it, base[0] <= u. */
+    const double *base = a->u;
+    for (size_t len = n - 1; len > 1;) {
+      const size_t half = len / 2;
+      base = base[half] <= u ? base + half : base;
+      len -= half;
     }
-    i = lo;
+    i = (size_t)(base - a->u);
   }
   *cell = i;
   *uout = u;
