@@ -30,6 +30,7 @@
 #include "build_paths.h"
 #include "stage_dist.h"
 #include "stage_self.h"
+#include "steps.h"
 #include "write_stages.h"
 
 static const char PROG[] = "ewdls-gen build";
@@ -146,15 +147,20 @@ int gen_cmd_build(int argc, char **argv) {
   samples_dry dry_report = {.nrow = 0};
   /* a dry run reads --cache (to count what is there) and writes nothing */
   samples_ctx ctx = {NULL, dry ? NULL : cache_opt ? cache_opt : ckpt, (int)th, shard_i, shard_n, 0, 0,
-                     dry ? &dry_report : NULL};
+                     dry ? &dry_report : NULL, {0, 0.0, 0.0}};
   ewdls_db_writer *w = NULL;
   double *gap = NULL, *dself = NULL, *hbuf = NULL;
   char *params = NULL;
   int complete = 1, c2 = 1;
   gen_kd_values g1v = {0}, g2v = {0};
+  /* the time of every step on stderr (steps.h), the steps between the stages too */
+  gen_step st;
+  gen_steps_start();
+  gen_step_begin(&st);
   if ((s = gen_build_cache_open(cache_opt ? cache_opt : ckpt, cache_opt != NULL, owner && (cache_opt || resume),
                                   &ctx.cache)))
     goto fail;
+  gen_step_end(&st, NULL, "cache load");
   /* 1. the pair-mobility stages */
   const size_t nh = sc.nkd * sc.nqperp * sc.nqpar;
   if (sc.g2) {
@@ -173,6 +179,7 @@ int gen_cmd_build(int argc, char **argv) {
   }
   if (dry) {
     samples_dry_print(&dry_report, (int)th);
+    gen_steps_total();
     goto done;
   }
   /* Whether the tables follow, rank 0's decision for every rank: not after a shard or
@@ -191,31 +198,48 @@ int gen_cmd_build(int argc, char **argv) {
     s = ewdls_status_set(EWDLS_EFAILED, "MPI failed (a rank was lost)");
     goto fail;
   }
+  gen_step_begin(&st);
   if (sc.g1 && (s = gen_g1_compute((int)th, &sc, &g1v))) goto fail;
+  if (sc.g1) gen_step_end(&st, NULL, "%s", sc.moments ? "g1+moments" : "g1");
   if (sc.g2) {
     const size_t n = preset->ngap;
     double *const d[4] = {dself, dself + n, dself + 2 * n, dself + 3 * n};
+    gen_step_begin(&st);
     if ((s = gen_g2_compute((int)th, preset, gap, d, &g2v))) goto fail;
+    gen_step_end(&st, NULL, "g2");
   }
   if (!owner) goto done; /* a worker rank: its samples and kd rows went to rank 0 */
   /* 3. the tables */
+  gen_step_begin(&st);
   if ((s = gen_provenance_json(&sc, preset, dpreset, &params))) goto fail;
   if ((s = ewdls_db_writer_alloc(out, &w))) goto fail;
   gen_cleanup_install(ewdls_db_writer_temp_path(w));
   if ((s = ewdls_db_writer_set_provenance(w, "ewdls-gen", EWDLS_VERSION, EWDLS_GIT_COMMIT, params))) goto fail;
+  gen_step_end(&st, NULL, "write: open, provenance");
+  gen_step_begin(&st);
   if (sc.single_sphere && (s = gen_write_single_sphere(w))) goto fail;
+  if (sc.single_sphere) gen_step_end(&st, NULL, "write /single_sphere (computed here)");
+  gen_step_begin(&st);
   if (sc.g1 && (s = gen_write_g1(w, &sc, &g1v))) goto fail;
+  if (sc.g1) gen_step_end(&st, NULL, "write /g1, /structure%s", sc.moments ? ", /moments" : "");
   if (sc.g2) {
     const size_t n = preset->ngap;
     double *const d[4] = {dself, dself + n, dself + 2 * n, dself + 3 * n};
+    gen_step_begin(&st);
     if ((s = gen_write_self_g2(w, preset, gap, d, &g2v))) goto fail;
+    gen_step_end(&st, NULL, "write /self, /g2");
   }
+  gen_step_begin(&st);
   if (nh && (s = gen_write_h2(w, &sc, hval, herr))) goto fail;
+  if (nh) gen_step_end(&st, NULL, "write /h2");
+  gen_step_begin(&st);
   if ((s = ewdls_db_writer_commit(w))) goto fail;
   gen_cleanup_clear();
   ewdls_db_writer_free(w);
   w = NULL;
+  gen_step_end(&st, NULL, "write: commit (flush, fsync, read back, rename)");
   if (!cache_opt) remove(ckpt); /* the database is complete: nothing left to resume */
+  gen_steps_total();
   fprintf(stderr, "ewdls-gen build: wrote %s (%zu mobility samples computed, %zu reused)\n", out, ctx.computed,
           ctx.reused);
 done: /* s == 0 on every path that jumps here; fail: s set */

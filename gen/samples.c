@@ -60,11 +60,6 @@ int samples_order(double z1, double z2, double rho, int L) {
 
 int samples_order_lower(int L) { return L <= ORDER_FAR ? (L > 1 ? L - 1 : 1) : L - 2; }
 
-ewdls_cache_key samples_key(double z1, double z2, double rho, int order, int order_low) {
-  const int wall_only = hypot(rho, z2 - z1) >= SAMPLES_SS_LUB_RMAX && order <= SAMPLES_SS_LUB_LMAX;
-  return (ewdls_cache_key){z1, z2, rho, order, order_low, wall_only};
-}
-
 int samples_solver_init(samples_solver *sv, int nthreads) {
   sv->nthreads = nthreads;
   sv->msg[0] = '\0';
@@ -153,7 +148,10 @@ int samples_owner_add(samples_owner *o, const ewdls_cache_key *keys, const size_
   progress_update(&o->pr, o->done, NULL);
   const double t = now();
   if (o->ctx->save_path && t - o->last_save > SAVE_INTERVAL && t - o->last_save > SAVE_RATIO * o->save_cost) {
+    gen_step st;
+    gen_step_begin(&st);
     status = samples_save(o->ctx);
+    gen_step_add(&st, &o->ctx->saves);
     o->last_save = now();
     o->save_cost = o->last_save - t;
   }
@@ -248,6 +246,8 @@ int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache
     samples_solver_free(&sv);
     return ewdls_status_set(EWDLS_ENOMEM, "out of memory (%zu samples)", n);
   }
+  gen_step st;
+  gen_step_begin(&st);
   /* Under MPI only rank 0 has the cache; the other ranks learn their work from it. */
   if (gen_mpi_rank() == 0)
     for (size_t i = 0; i < n; i++) {
@@ -255,6 +255,7 @@ int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache
       else if ((int)(i % (size_t)ctx->shard_n) == ctx->shard_i) todo[ntodo++] = i;
     }
   ctx->reused += navail;
+  gen_step_end(&st, NULL, "%s: cache lookup", stage);
   if (navail)
     fprintf(stderr, "ewdls-gen: %s: %zu of %zu mobility samples from the cache, %zu to compute%s\n", stage, navail,
             n, ntodo, ctx->shard_n > 1 ? " in this shard" : "");
@@ -268,6 +269,8 @@ int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache
     *complete = 0;
     return status;
   }
+  ctx->saves = (gen_step_sum){0, 0.0, 0.0};
+  gen_step_begin(&st);
   if (gen_mpi_size() > 1) {
     status = samples_run_mpi(ctx, stage, n, keys, out, todo, ntodo, &sv);
   } else {
@@ -279,12 +282,16 @@ int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache
     }
     samples_owner_finish(&o);
   }
+  gen_step_end(&st, &ctx->saves, "%s: solve", stage);
+  gen_step_print_sum(&ctx->saves, "%s: periodic cache saves", stage);
   char msg[600];
   snprintf(msg, sizeof msg, "%s", ewdls_status_message());
   /* a job of several ranks saves its finished samples also after a failure (a rank
    * that died, docs/generator.md "On a cluster") */
   if (gen_mpi_rank() == 0 && (!status || gen_mpi_size() > 1)) {
+    gen_step_begin(&st);
     const int s = samples_save(ctx);
+    if (ctx->save_path) gen_step_end(&st, NULL, "%s: final cache save", stage);
     if (!status) status = s;
     else ewdls_status_set(status, "%s", msg);
   }

@@ -5,9 +5,11 @@
 #ifndef SAMPLES_H
 #define SAMPLES_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "ewdls_cache.h"
+#include "steps.h"
 
 /* Orders by configuration, the distinct part's rule (docs/generator.md "Orders by
  * configuration"): L for close pairs (|r12| < 6), fewer for well separated spheres, where
@@ -20,6 +22,52 @@ int samples_order(double z1, double z2, double rho, int L);
  * overstate its error by orders of magnitude). */
 int samples_order_lower(int order);
 
+/* The self part's order by error estimate (docs/generator.md "Orders by configuration"):
+ * an a priori envelope of the embedded order step |mu(L') - mu(L' - 2)| (units mu0) in
+ * the self part's quantities, the mu11 combinations (xx + yy)/2 and zz, of a sample at
+ * centre distance s >= SAMPLES_STEP_SMIN (units a), whatever the heights (z >= 1):
+ *   step(L', s) <= SAMPLES_STEP6_A (s / 10)^-SAMPLES_STEP6_P   for L' >= 6.
+ * The worst case is sphere 2 at the wall below sphere 1, where the convergence in L is
+ * algebraic and the step falls off like s^-4 (vertical pairs: 7.6e-7, 4.6e-7, 6.8e-9,
+ * 4.0e-10 at s = 8.6, 12.3, 30.8, 62.6).  Calibrated once as the upper envelope of the
+ * steps at the self part's coarse standard nodes (rule (8, 8, 8)) of z1 = 1.05, 2, 4,
+ * 10, 30, 60 (all nodes with s >= 8) and 120, 201 (s >= 40), 616 nodes, the command in
+ * docs/generator.md: the largest step (s / 10)^4 is 1.04e-6 (z1 = 10, z2 = 1.008,
+ * s = 12.3), 0.65-0.96e-6 at z1 = 30-201; A = 1.1e-6 leaves 5 %.  Higher orders step
+ * less (the L' = 8 steps there are 5-1000x below the L' = 6 ones), so the L' = 6
+ * envelope bounds them too.  It does not bound mu12, whose far steps are set by the
+ * near-wall sphere's own slowly converging multipoles (up to 1e-6 at s = 29 with a sphere
+ * at the wall): the distinct part keeps its tiers (samples_order). */
+#define SAMPLES_STEP_SMIN 8.0
+#define SAMPLES_STEP6_A 1.1e-6
+#define SAMPLES_STEP6_P 4.0
+/* The per-sample tolerance on that predicted step (units mu0): at or below it a self-part
+ * sample is solved two orders lower (never below 6, so that its embedded lower order
+ * stays >= 4).  1e-9 is 1e-4 of the smallest integrated order-8 step of the standard self
+ * part's coarse rules at the calibration heights (sum over a rule's nodes of w |mu(8) -
+ * mu(6)|: 1.3e-5 at z1 = 10, up to 5.4e-4 at z1 = 1.05); it is reached at
+ * s* = 10 (1.1e-6 / 1e-9)^(1/4) = 57.6. */
+#define SAMPLES_STEP_TOL 1e-9
+#define SAMPLES_ORDER_MIN_CHOSEN 6
+
+/* The predicted step of order L' (>= 6) at centre distance s (units a); +inf below
+ * SAMPLES_STEP_SMIN, where the envelope is not calibrated. */
+static inline double samples_step_bound(int order, double s) {
+  (void)order; /* the L' = 6 envelope bounds every L' >= 6 (see above) */
+  if (!(s >= SAMPLES_STEP_SMIN)) return HUGE_VAL;
+  return SAMPLES_STEP6_A * pow(s / 10.0, -SAMPLES_STEP6_P);
+}
+
+/* The order for a sample requested at order L at centre distance s: the smallest
+ * L' = L, L - 2, ... >= SAMPLES_ORDER_MIN_CHOSEN whose predicted step is below
+ * SAMPLES_STEP_TOL (L itself if none; orders below 6 are kept as asked). */
+static inline int samples_order_chosen(int order, double s) {
+  int best = order;
+  for (int l = order - 2; l >= SAMPLES_ORDER_MIN_CHOSEN; l -= 2)
+    if (samples_step_bound(l, s) <= SAMPLES_STEP_TOL) best = l;
+  return best;
+}
+
 /* The sample of configuration (z1 <= z2, rho) (units a) at order `order` with the embedded
  * lower order order_low (ewdls_pair_mobility_embedded; 0: none).  The sphere-sphere
  * lubrication correction is left out (wall_only) where it is smaller than the sample's own
@@ -31,7 +79,19 @@ int samples_order_lower(int order);
  * orders the step is smaller than the correction, so it stays. */
 #define SAMPLES_SS_LUB_RMAX 6.0
 #define SAMPLES_SS_LUB_LMAX 4
-ewdls_cache_key samples_key(double z1, double z2, double rho, int order, int order_low);
+static inline ewdls_cache_key samples_key(double z1, double z2, double rho, int order, int order_low) {
+  const int wall_only = hypot(rho, z2 - z1) >= SAMPLES_SS_LUB_RMAX && order <= SAMPLES_SS_LUB_LMAX;
+  return (ewdls_cache_key){z1, z2, rho, order, order_low, wall_only};
+}
+
+/* A self-part sample requested at the preset's order (order_low: 0 for the fine rule,
+ * order - 2 for the coarse one): samples_key at samples_order_chosen(order, |r12|), with
+ * the lower order as far below it as asked, so that the stored estimate (the embedded
+ * step) is the one the choice bounded. */
+static inline ewdls_cache_key samples_key_self(double z1, double z2, double rho, int order, int order_low) {
+  const int l = samples_order_chosen(order, hypot(rho, z2 - z1));
+  return samples_key(z1, z2, rho, l, order_low ? l - (order - order_low) : 0);
+}
 
 /* --dry-run: what a run would solve, by stage and order, and what it would cost. */
 #define SAMPLES_DRY_ROWS 32
@@ -55,6 +115,7 @@ typedef struct {
   int shard_i, shard_n;  /* compute only samples with index % shard_n == shard_i (shard_n = 1: all) */
   size_t computed, reused; /* counters, summed over calls */
   samples_dry *dry;      /* non-NULL: count and calibrate instead of solving (*complete = 0) */
+  gen_step_sum saves;    /* the periodic saves of the current stage (its time lines, steps.h) */
 } samples_ctx;
 
 /* out[i] = the sample keys[i] for every i that is cached or in this shard; *complete

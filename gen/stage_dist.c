@@ -9,6 +9,7 @@
 #include "ewdls_dist.h"
 #include "ewdls_structure.h"
 #include "progress.h"
+#include "steps.h"
 
 static const stage_dist_preset PRESETS[] = {
     {"smoke", 0, 4},
@@ -82,6 +83,8 @@ int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size
     for (size_t j = 0; j < nqp; j++)
       for (size_t k = 0; k < nqa; k++) pts[(i * nqp + j) * nqa + k] = (ewdls_dist_point){kd[i], qpar[k], qperp[j]};
   ewdls_dist_plan *plan = NULL;
+  gen_step st;
+  gen_step_begin(&st);
   const int sp = ewdls_dist_plan_alloc(np, pts, &acc, &plan);
   free(pts);
   if (sp) return sp;
@@ -100,6 +103,7 @@ int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size
     const int L = samples_order(z1[i], z2[i], rho[i], p->order);
     keys[i] = samples_key(z1[i], z2[i], rho[i], L, samples_order_lower(L));
   }
+  gen_step_end(&st, NULL, "distinct part: plan");
   fprintf(stderr, "ewdls-gen: distinct part: %zu configurations (each with an embedded lower order) for %zu grid points\n",
           n, np);
   if ((s = samples_run(ctx, "distinct part", n, keys, val, complete)) || !*complete) goto done;
@@ -107,6 +111,7 @@ int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size
     memcpy(mu[i], val[i].mu12, sizeof mu[i]);
     memcpy(mu[n + i], val[i].mu12_low, sizeof mu[n + i]);
   }
+  gen_step_begin(&st);
   if ((s = dist_execute_both(plan, n, np, (const double(*)[3][3])mu, hv, ctx->nthreads))) goto done;
   for (size_t i = 0; i < np; i++) {
     const ewdls_result *h[4] = {&hv[i].par, &hv[i].perp, &hv[i].hi, &hv[i].hr};
@@ -116,7 +121,10 @@ int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size
       err[c][i] = h[c]->err + fabs(h[c]->val - l[c]->val);
     }
   }
+  gen_step_end(&st, NULL, "distinct part: H2 integrals (both orders)");
+  gen_step_begin(&st);
   s = s2_grid(nk, kd, nqp, qperp, nqa, qpar, out[4], err[4]);
+  gen_step_end(&st, NULL, "s2_dist");
 done:
   ewdls_dist_plan_free(plan);
   free(keys);

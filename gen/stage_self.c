@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "ewdls_wall.h"
+#include "steps.h"
 
 /* Presets: orders from the convergence table in docs/hydrodynamics.md; node counts
  * from the rule-convergence study in docs/derivations/self-part.md. */
@@ -65,6 +66,8 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
   int s = EWDLS_SUCCESS;
   if (!rules) return ewdls_status_set(EWDLS_ENOMEM, "out of memory");
   size_t n = 0, gmax = 0;
+  gen_step st;
+  gen_step_begin(&st);
   for (size_t i = 0; i < ng && !s; i++)
     for (int r = 0; r < NSET; r++) {
       if ((s = ewdls_self_rule_alloc(1.0 + gaps[i], size[r], &rules[i * NSET + r]))) break;
@@ -83,7 +86,9 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
     const ewdls_self_rule *rl = rules[i];
     for (size_t j = 0; j < rl->n; j++, m++) keys[m] = samples_key(rl->z1, rl->z2[j], rl->rho[j], p->order, order_low[i % NSET]);
   }
+  if (!s) gen_step_end(&st, NULL, "self part: rules");
   if (!s) s = samples_run(ctx, "self part", n, keys, val, complete);
+  gen_step_begin(&st);
   m = 0;
   for (size_t i = 0; i < ng && !s && *complete; i++) {
     ewdls_result fpa, fpe;
@@ -111,6 +116,7 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
     epar[i] = fabs(a[0][0] - a[1][0]) + fabs(a[1][0] - a[2][0]);
     eperp[i] = fabs(a[0][1] - a[1][1]) + fabs(a[1][1] - a[2][1]);
   }
+  if (!s && *complete) gen_step_end(&st, NULL, "self part: Delta sums");
   for (size_t i = 0; i < ng * NSET; i++) ewdls_self_rule_free(rules[i]);
   free(rules);
   free(keys);
