@@ -28,8 +28,9 @@ int samples_order_lower(int order);
  * centre distance s >= SAMPLES_STEP_SMIN (units a), whatever the heights (z >= 1):
  *   step(L', s) <= SAMPLES_STEP6_A (s / 10)^-SAMPLES_STEP6_P   for L' >= 6.
  * The worst case is sphere 2 at the wall below sphere 1, where the convergence in L is
- * algebraic and the step falls off like s^-4 (vertical pairs: 7.6e-7, 4.6e-7, 6.8e-9,
- * 4.0e-10 at s = 8.6, 12.3, 30.8, 62.6).  Calibrated once as the upper envelope of the
+ * algebraic and the step falls off like s^-4 (the largest steps at s = 8.6, 12.3, 30.8,
+ * 62.6: 7.6e-7, 4.5e-7, 6.8e-9, 4.0e-10, at (z1, z2, rho) = (4, 1.12, 8.1), (10, 1.008,
+ * 8.4), (30, 1.024, 10.4), (60, 1.048, 21.2)).  Calibrated once as the upper envelope of the
  * steps at the self part's coarse standard nodes (rule (8, 8, 8)) of z1 = 1.05, 2, 4,
  * 10, 30, 60 (all nodes with s >= 8) and 120, 201 (s >= 40), 616 nodes, the command in
  * docs/generator.md: the largest step (s / 10)^4 is 1.04e-6 (z1 = 10, z2 = 1.008,
@@ -58,14 +59,14 @@ static inline double samples_step_bound(int order, double s) {
   return SAMPLES_STEP6_A * pow(s / 10.0, -SAMPLES_STEP6_P);
 }
 
-/* The order for a sample requested at order L at centre distance s: the smallest
- * L' = L, L - 2, ... >= SAMPLES_ORDER_MIN_CHOSEN whose predicted step is below
- * SAMPLES_STEP_TOL (L itself if none; orders below 6 are kept as asked). */
+/* The order for a self-part sample requested at order L at centre distance s: L - 2 if
+ * that is >= SAMPLES_ORDER_MIN_CHOSEN and its predicted step is below SAMPLES_STEP_TOL,
+ * else L.  One step down only: the tolerance is derived from the standard preset's
+ * order-8 estimates, and a higher preset's own estimates are smaller; one step down its
+ * far samples' steps are those of order >= 8, 5-1000x below the order-6 envelope. */
 static inline int samples_order_chosen(int order, double s) {
-  int best = order;
-  for (int l = order - 2; l >= SAMPLES_ORDER_MIN_CHOSEN; l -= 2)
-    if (samples_step_bound(l, s) <= SAMPLES_STEP_TOL) best = l;
-  return best;
+  const int l = order - 2;
+  return l >= SAMPLES_ORDER_MIN_CHOSEN && samples_step_bound(l, s) <= SAMPLES_STEP_TOL ? l : order;
 }
 
 /* The sample of configuration (z1 <= z2, rho) (units a) at order `order` with the embedded

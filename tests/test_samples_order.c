@@ -3,8 +3,8 @@
  *
  * 1. The rule: a self-part sample is solved two orders lower exactly where the a priori
  *    envelope of its embedded order step is below SAMPLES_STEP_TOL (the boundary computed
- *    from the constants, not copied), never below order 6, with its lower order as far
- *    below as asked; samples_key (the distinct part's) keeps the order it is given.
+ *    from the constants, not copied), one step down only and never below order 6, with
+ *    its lower order as far below as asked; samples_key (the distinct part's) keeps the order it is given.
  * 2. Honesty, against an independent converged reference (order 16) at separated
  *    configurations where the rule lowers the order, just beyond the boundary and further,
  *    with sphere 2 touching the wall (the envelope's worst case) below sphere 1 at low,
@@ -60,7 +60,7 @@ static void rule(void) {
   /* just inside and just outside the boundary (1e-9 relative: far above the rounding of pow) */
   EWDLS_CHECK(samples_order_chosen(8, sstar * (1 - 1e-9)) == 8, "order 8 kept inside s* = %g", sstar);
   EWDLS_CHECK(samples_order_chosen(8, sstar * (1 + 1e-9)) == 6, "order 8 -> 6 beyond s* = %g", sstar);
-  EWDLS_CHECK(samples_order_chosen(10, sstar * (1 + 1e-9)) == 6, "order 10 -> 6 beyond s*");
+  EWDLS_CHECK(samples_order_chosen(10, sstar * (1 + 1e-9)) == 8, "order 10 -> 8 (one step) beyond s*");
   EWDLS_CHECK(samples_order_chosen(10, 2.0) == 10, "close pair keeps its order");
   EWDLS_CHECK(samples_order_chosen(6, 1e3) == 6 && samples_order_chosen(4, 1e3) == 4, "orders <= 6 kept");
   EWDLS_CHECK(samples_order_chosen(8, 0.5 * (SAMPLES_STEP_SMIN + 2.0)) == 8, "uncalibrated range keeps L");
