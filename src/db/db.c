@@ -15,6 +15,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "ewdls_db.h"
+#include "db_rows.h"
 #include "ewdls_file.h"
 #include "ewdls_status.h"
 
@@ -1393,6 +1394,14 @@ static int read_rows_impl(const ewdls_db *db, const char *path, size_t first, si
                : ewdls_status_set(EWDLS_EINVAL, "database '%s': rows %zu..%zu outside '%s' (%zu rows)", db->path,
                                   first, first + count, path, d[0]);
   }
+  /* the stored chunks themselves where the layout allows (db_rows.h: the same doubles, the
+   * same checksums, a third of the time); otherwise, or on any mismatch, through H5Dread */
+  const int direct = db_rows_direct(ds, d, r, first, count, buf);
+  if (direct != 0) {
+    H5Dclose(ds);
+    return direct > 0 ? EWDLS_SUCCESS : ewdls_status_set(EWDLS_ENOMEM, "out of memory reading '%s'", path);
+  }
+  H5Eclear2(H5E_DEFAULT);
   hsize_t start[EWDLS_DB_MAX_RANK] = {0}, cnt[EWDLS_DB_MAX_RANK] = {0};
   for (int i = 0; i < r; i++) cnt[i] = (hsize_t)d[i];
   start[0] = (hsize_t)first, cnt[0] = (hsize_t)count;
