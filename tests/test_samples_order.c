@@ -178,10 +178,48 @@ static int calibrate(double z1, double smin) {
   return s ? EXIT_FAILURE : EXIT_SUCCESS;
 }
 
+/* `test_samples_order --far-shift Z1`: what the rule moves in the self part's integral
+ * at height Z1 (not a check): the sum over the standard fine rule's (12, 12, 12) nodes
+ * that the rule lowers (s >= s*) of w [g(order 6) - g(order 8)], i.e. Delta(with the
+ * rule) - Delta(order 8 everywhere) for Delta_par and Delta_perp (units mu0). */
+static int far_shift(double z1) {
+  const ewdls_self_rule_size size = {12, 12, 12};
+  ewdls_self_rule *rl = NULL;
+  ewdls_twosphere_workspace *tw = NULL;
+  ewdls_pair_workspace *w6 = NULL, *w8 = NULL;
+  int s = ewdls_self_rule_alloc(z1, &size, &rl);
+  if (!s) s = ewdls_twosphere_alloc(0, &tw);
+  if (!s) s = ewdls_pair_workspace_alloc_shared(6, tw, &w6);
+  if (!s) s = ewdls_pair_workspace_alloc_shared(8, tw, &w8);
+  const ewdls_pair_options all = {EWDLS_PAIR_LUB_ALL, 1};
+  double dpar = 0.0, dperp = 0.0;
+  size_t n = 0;
+  for (size_t i = 0; rl && i < rl->n && !s; i++) {
+    if (samples_key_self(z1, rl->z2[i], rl->rho[i], 8, 0).order != 6) continue;
+    ewdls_pair_result a, b;
+    s = ewdls_pair_mobility(w6, z1, rl->z2[i], rl->rho[i], &all, &a);
+    if (!s) s = ewdls_pair_mobility(w8, z1, rl->z2[i], rl->rho[i], &all, &b);
+    dpar += rl->w[i] * (g11(&a, 0) - g11(&b, 0));
+    dperp += rl->w[i] * (g11(&a, 1) - g11(&b, 1));
+    n++;
+  }
+  if (!s)
+    printf("z1 %g: %zu of %zu fine-rule nodes at order 6; Delta_par moves by %.3e, Delta_perp by %.3e\n", z1, n, rl->n,
+           dpar, dperp);
+  else
+    fprintf(stderr, "far shift failed: %s\n", ewdls_status_message());
+  ewdls_pair_workspace_free(w6);
+  ewdls_pair_workspace_free(w8);
+  ewdls_twosphere_free(tw);
+  ewdls_self_rule_free(rl);
+  return s ? EXIT_FAILURE : EXIT_SUCCESS;
+}
+
 int main(int argc, char **argv) {
   if (openblas_set_num_threads) openblas_set_num_threads(1);
   if (argc >= 3 && strcmp(argv[1], "--calibrate") == 0)
     return calibrate(atof(argv[2]), argc >= 4 ? atof(argv[3]) : SAMPLES_STEP_SMIN);
+  if (argc >= 3 && strcmp(argv[1], "--far-shift") == 0) return far_shift(atof(argv[2]));
   rule();
   honesty();
   return ewdls_test_finish();
