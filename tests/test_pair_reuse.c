@@ -7,7 +7,7 @@
  *  - the self-image blocks and sphere-wall corrections are reused: two configurations
  *    at the same heights hit the height caches (counters), others miss;
  *  - the joint wall + free solve (pair_friction_wall_and_free) equals the two separate
- *    solves PAIR_GEOM_TWO_WALL and PAIR_GEOM_TWO_FREE_LAB bitwise;
+ *    solves PAIR_GEOM_TWO_WALL and PAIR_GEOM_TWO_FREE bitwise;
  *  - a workspace borrowing the two-sphere tables (ewdls_pair_workspace_alloc_shared)
  *    gives bitwise the result of one with its own tables;
  *  - the constructors' convention: a bad order gives EWDLS_EINVAL and *ws = NULL.
@@ -81,7 +81,7 @@ int main(void) {
     double zw[12][12], zf[12][12], sw[12][12], sf[12][12];
     EWDLS_CHECK(pair_friction_wall_and_free(used, cfg[c][0], cfg[c][1], cfg[c][2], zw, zf) == 0, "joint solve");
     EWDLS_CHECK(pair_friction_raw(used, PAIR_GEOM_TWO_WALL, cfg[c][0], cfg[c][1], cfg[c][2], sw) == 0, "wall");
-    EWDLS_CHECK(pair_friction_raw(used, PAIR_GEOM_TWO_FREE_LAB, cfg[c][0], cfg[c][1], cfg[c][2], sf) == 0, "free");
+    EWDLS_CHECK(pair_friction_raw(used, PAIR_GEOM_TWO_FREE, cfg[c][0], cfg[c][1], cfg[c][2], sf) == 0, "free");
     EWDLS_CHECK(memcmp(zw, sw, sizeof zw) == 0, "config %d: joint wall friction differs from the wall solve", c);
     EWDLS_CHECK(memcmp(zf, sf, sizeof zf) == 0, "config %d: joint free friction differs from the free solve", c);
   }

@@ -59,8 +59,11 @@
  * projections, lubrication corrections), so that stale samples are never reused.
  * The generator runs with the wall on; each cache key records the lubrication
  * corrections and the embedded lower order (v3: the lower order of a sample is the
- * embedded one of ewdls_pair_mobility_embedded, no longer a separate solve). */
-#define EWDLS_PAIR_SOLVER_ID "ewdls-pair multipole+images+lubrication v3"
+ * embedded one of ewdls_pair_mobility_embedded, no longer a separate solve; v4: the
+ * sphere-sphere blocks come from the frame of the line of centres, rotated, and the wall
+ * images from half the nodes and the mirror symmetry, docs/derivations/pair.md §9; results
+ * move at the level of the projection's aliasing, far below the truncation error). */
+#define EWDLS_PAIR_SOLVER_ID "ewdls-pair multipole+images+lubrication v4"
 
 typedef struct ewdls_pair_workspace ewdls_pair_workspace;
 

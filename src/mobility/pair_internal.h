@@ -44,10 +44,9 @@ typedef enum {
   PAIR_GEOM_TWO_FREE = 1, /* two spheres, no wall (solved on the line of centres) */
   PAIR_GEOM_ONE_WALL = 2, /* one sphere above the wall */
   PAIR_GEOM_ONE_FREE = 3, /* one sphere in unbounded fluid (Stokes drag: a test) */
-  PAIR_GEOM_TWO_FREE_LAB = 4 /* two spheres, no wall, in the lab frame and grid of TWO_WALL:
-                                the multipole part that the sphere-sphere lubrication
-                                correction of the wall case subtracts (same truncation and
-                                aliasing, so they cancel; docs/derivations/pair.md §6) */
+  PAIR_GEOM_TWO_FREE_LAB = 4 /* two spheres, no wall, in the lab frame of TWO_WALL (full index,
+                                rotated direct blocks): TWO_FREE to rounding, a test of the
+                                rotation (docs/derivations/pair.md §9) */
 } pair_geom;
 
 enum { PAIR_X = 0, PAIR_Y = 1, PAIR_Z = 2 };
@@ -59,6 +58,12 @@ typedef struct {
   int ns[2];  /* unknowns per sphere in sector 0 and 1 */
   int *idx;   /* idx[((sec*3 + t)*(L+1) + n)*(L+1) + m]: position in the sphere block, -1 if absent */
 } pair_index;
+
+/* Position of unknown (type t, degree n, order m) of sector sec in a sphere block, -1 if absent. */
+static inline int pair_index_get(const pair_index *ix, int sec, int t, int n, int m) {
+  const int L = ix->L;
+  return ix->idx[((sec * 3 + t) * (L + 1) + n) * (L + 1) + m];
+}
 
 /* Blocks that depend on one sphere's height only, kept for the most recently used
  * heights (pair_solve.c: the self-image blocks; pair_mobility.c: the sphere-wall
@@ -84,6 +89,7 @@ struct ewdls_pair_workspace {
   int nth, nph, nnode;
   double *xth, *wth, *sth; /* Gauss-Legendre nodes cos(theta), weights, sin(theta) */
   double *cph, *sph;       /* cos, sin of phi_k = 2 pi k / nph */
+  double *trig;            /* cos(m phi_k), sin(m phi_k) at [2 (m nph + k)], [.. + 1], m = 0..L */
   double *er, *et, *ep;    /* unit vectors r^, theta^, phi^ at node (i*nph + k), 3 each */
   /* normalized Legendre Nbar P_n^m(x_i), d/dtheta, m P / sin(theta): [(n(n+1)/2+m)*nth + i] */
   double *Pb, *dPb, *mPs;
@@ -96,17 +102,21 @@ struct ewdls_pair_workspace {
   double complex *tab_d, *tab_i; /* solid-harmonic tables at the nodes: direct, image */
   pair_index full, axi;
   /* The embedded lower order (pair_friction_embedded): Llow (0: none prepared), the
-   * index of its unknowns (degree <= Llow) and the storage of its sub-systems (two
-   * spheres with the wall, the free pair); allocated on first use. */
+   * index of its unknowns (degree <= Llow) and the storage of its sub-system (two
+   * spheres with the wall, then the free pair); allocated on first use. */
   int Llow;
   pair_index sub, sub_axi;
-  gsl_matrix *As[2], *Bs[2], *Afs[2], *Bfs[2];
+  gsl_matrix *As[2], *Bs[2];
   gsl_matrix *A[2];
   gsl_matrix *B[2];
-  gsl_matrix *Af[2], *Bf[2]; /* the same system without the wall (pair_friction_wall_and_free) */
   gsl_permutation *perm[2];
+  int *ipiv;                 /* LAPACK's pivots and the right-hand sides column-major (dense_solve) */
+  double *bcol;
   double *coefbuf;           /* PAIR_BATCH projected columns */
-  double complex (*Ud)[3][3]; /* direct mode fields at the nodes (one harmonic) */
+  /* The direct blocks (pair_axial.c): the rotation W^n of the current configuration, one
+   * block in the axial frame per sector and the scratch of its rotation. */
+  double *rot;
+  double *axial_K[2], *axial_tmp;
   double *self_scratch;      /* one self-image block, when check_leak bypasses the cache */
   pair_hcache self_img;      /* self-image blocks by height (full index, both sectors) */
   pair_hcache wall_corr;     /* sphere-wall corrections [6][6] by height (pair_mobility.c) */
@@ -183,6 +193,22 @@ static inline void pair_put_node(ewdls_pair_workspace *ws, int col, int q, const
 /* Mirror sector of a (t, cs) pair. */
 static inline int pair_sector(int t, int cs) { return t == PAIR_Z ? 1 - cs : cs; }
 
+/* ---- pair_axial.c ---- */
+/* Doubles of the rotation matrices W^n, n = 0..L, both mirror types. */
+size_t pair_rotation_size(int L);
+/* W^n of the rotation about y taking the axial z to the unit vector (sb, 0, cb) into ws->rot. */
+void pair_rotation_build(ewdls_pair_workspace *ws, double cb, double sb);
+/* W^n[cs][m_ax][m_lab] (cs = 0 cos, 1 sin harmonics; 0 <= m <= n, m >= cs). */
+double pair_rotation_entry(const ewdls_pair_workspace *ws, int n, int cs, int m_ax, int m_lab);
+/* The direct block in the axial frame (source at 0, target centre at (0, 0, sigma), |sigma| >= 2):
+ * K[sec] (ns x ns, row-major, rows the target's projections, columns the source's unknowns,
+ * zero between different m) for the unknowns of ix. */
+void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sigma, double *const K[2]);
+/* Add K (rotate = 1: W^T K W with ws->rot, the full index; 0: K itself) to the sector
+ * matrices Am as the block of source sphere src, target sphere tgt. */
+void pair_axial_add(ewdls_pair_workspace *ws, const pair_index *ix, double *const K[2], int rotate,
+                    gsl_matrix *const *Am, int src, int tgt);
+
 /* ---- pair_solve.c ---- */
 /* Workspace with an explicit number of Gauss-Legendre nodes nth (>= L + 1) and
  * without the exact two-sphere functions (lubrication corrections unavailable). */
@@ -199,9 +225,11 @@ ewdls_pair_workspace *pair_workspace_alloc_ext(int order_L, int nth, const ewdls
 int pair_friction_raw(ewdls_pair_workspace *ws, pair_geom geom, double z1, double z2, double rho,
                       double zeta[12][12]);
 
-/* The two-sphere-plus-wall friction and, from the same evaluation of the direct
- * fields, the two spheres without the wall in the same frame and grid
- * (PAIR_GEOM_TWO_WALL and PAIR_GEOM_TWO_FREE_LAB of pair_friction_raw, bitwise). */
+/* The two-sphere-plus-wall friction and the two spheres without the wall whose multipole
+ * part the sphere-sphere lubrication correction subtracts: PAIR_GEOM_TWO_WALL and
+ * PAIR_GEOM_TWO_FREE of pair_friction_raw, bitwise.  Both take the direct blocks from the
+ * same axial evaluation (pair_axial.c), so their truncation and quadrature errors in the
+ * sphere-sphere coupling cancel in the correction (docs/derivations/pair.md §7, §9). */
 int pair_friction_wall_and_free(ewdls_pair_workspace *ws, double z1, double z2, double rho,
                                 double zeta_wall[12][12], double zeta_free[12][12]);
 /* The embedded lower order: the same assembled systems truncated to the unknowns and

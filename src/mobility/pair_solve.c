@@ -49,11 +49,6 @@ static int index_init(pair_index *ix, int L, int mmax) {
   return EWDLS_SUCCESS;
 }
 
-static inline int index_get(const pair_index *ix, int sec, int t, int n, int m) {
-  const int L = ix->L;
-  return ix->idx[((sec * 3 + t) * (L + 1) + n) * (L + 1) + m];
-}
-
 void ewdls_pair_workspace_free(ewdls_pair_workspace *ws) {
   if (!ws) return;
   pair_grid_free(ws);
@@ -65,19 +60,22 @@ void ewdls_pair_workspace_free(ewdls_pair_workspace *ws) {
   free(ws->sub.idx);
   free(ws->sub_axi.idx);
   free(ws->coefbuf);
-  free(ws->Ud);
+  free(ws->rot);
+  free(ws->axial_K[0]);
+  free(ws->axial_K[1]);
+  free(ws->axial_tmp);
+  free(ws->ipiv);
+  free(ws->bcol);
   free(ws->self_scratch);
   pair_hcache_free(&ws->self_img);
   pair_hcache_free(&ws->wall_corr);
   pair_hcache_free(&ws->wall_corr_low);
   for (int s = 0; s < 2; s++) {
-    gsl_matrix *sub[4] = {ws->As[s], ws->Bs[s], ws->Afs[s], ws->Bfs[s]};
-    for (int k = 0; k < 4; k++)
+    gsl_matrix *sub[2] = {ws->As[s], ws->Bs[s]};
+    for (int k = 0; k < 2; k++)
       if (sub[k]) gsl_matrix_free(sub[k]);
     if (ws->A[s]) gsl_matrix_free(ws->A[s]);
     if (ws->B[s]) gsl_matrix_free(ws->B[s]);
-    if (ws->Af[s]) gsl_matrix_free(ws->Af[s]);
-    if (ws->Bf[s]) gsl_matrix_free(ws->Bf[s]);
     if (ws->perm[s]) gsl_permutation_free(ws->perm[s]);
   }
   free(ws);
@@ -127,16 +125,18 @@ static int workspace_create(int L, int nth, const ewdls_twosphere_workspace *tw,
     const size_t n = 2 * (size_t)ws->full.ns[sec];
     ws->A[sec] = EWDLS_GSL_ALLOC(gsl_matrix_alloc(n, n));
     ws->B[sec] = EWDLS_GSL_ALLOC(gsl_matrix_alloc(n, 6));
-    ws->Af[sec] = EWDLS_GSL_ALLOC(gsl_matrix_alloc(n, n));
-    ws->Bf[sec] = EWDLS_GSL_ALLOC(gsl_matrix_alloc(n, 6));
     ws->perm[sec] = EWDLS_GSL_ALLOC(gsl_permutation_alloc(n));
-    ok = ws->A[sec] && ws->B[sec] && ws->Af[sec] && ws->Bf[sec] && ws->perm[sec];
+    ws->axial_K[sec] = malloc((n / 2) * (n / 2) * sizeof(double));
+    ok = ws->A[sec] && ws->B[sec] && ws->perm[sec] && ws->axial_K[sec];
   }
   const size_t n0 = (size_t)ws->full.ns[0], n1 = (size_t)ws->full.ns[1];
   ws->coefbuf = ok ? calloc((size_t)PAIR_BATCH * 6 * (L + 1) * (L + 1), sizeof(double)) : NULL;
-  ws->Ud = ok ? malloc((size_t)ws->nnode * sizeof *ws->Ud) : NULL;
+  ws->rot = ok ? malloc(pair_rotation_size(L) * sizeof(double)) : NULL;
+  ws->axial_tmp = ok ? malloc((n0 > n1 ? n0 * n0 : n1 * n1) * sizeof(double)) : NULL;
   ws->self_scratch = ok ? malloc((n0 * n0 + n1 * n1) * sizeof(double)) : NULL;
-  ok = ok && ws->coefbuf && ws->Ud && ws->self_scratch;
+  ws->ipiv = ok ? malloc(2 * (n0 > n1 ? n0 : n1) * sizeof(int)) : NULL;
+  ws->bcol = ok ? malloc(2 * (n0 > n1 ? n0 : n1) * 6 * sizeof(double)) : NULL;
+  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch && ws->ipiv && ws->bcol;
   pair_hcache_init(&ws->self_img, n0 * n0 + n1 * n1, PAIR_HCACHE_BYTES);
   pair_hcache_init(&ws->wall_corr, 36, PAIR_HCACHE_BYTES);
   pair_hcache_init(&ws->wall_corr_low, 36, PAIR_HCACHE_BYTES);
@@ -181,23 +181,6 @@ void ewdls_pair_options_default(ewdls_pair_options *opts) {
   opts->wall = 1;
 }
 
-/* Solid-harmonic tables at the nodes of target sphere Rt for source Rs. */
-static void fill_tables(ewdls_pair_workspace *ws, const double Rs[3], const double Rt[3], int direct,
-                        int image) {
-  for (int q = 0; q < ws->nnode; q++) {
-    const double *e = ws->er + 3 * q;
-    const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
-    if (direct) {
-      const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], x[2] - Rs[2]};
-      pair_solid_table(d, ws->nmax, ws->tab_d + (size_t)q * ws->ntab);
-    }
-    if (image) {
-      const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
-      pair_solid_table(d, ws->nmax, ws->tab_i + (size_t)q * ws->ntab);
-    }
-  }
-}
-
 /* Write the three (m = 0) or six real columns of mode (n, m) with field U (complex
  * velocities of the pressure, potential and rotlet modes, pair_mode_velocity) at
  * node q: column X, Y, Z of the real part, then of the imaginary part. */
@@ -236,7 +219,7 @@ static void project_add(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matr
   for (int c = 0; c < ncol; c++) {
     const int t = c % 3, cs = c / 3, sec = pair_sector(t, cs);
     const int ns = ix->ns[sec];
-    const size_t col = (size_t)src * ns + index_get(ix, sec, t, n, m);
+    const size_t col = (size_t)src * ns + pair_index_get(ix, sec, t, n, m);
     gsl_matrix *A = Am[sec];
     for (int t2 = 0; t2 < 3; t2++)
       for (int cs2 = 0; cs2 < 2; cs2++) {
@@ -248,24 +231,54 @@ static void project_add(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matr
               if (ws->check_leak && fabs(val) > ws->leak) ws->leak = fabs(val);
               continue;
             }
-            const size_t row = (size_t)tgt * ns + index_get(ix, sec, t2, n2, m2);
+            const size_t row = (size_t)tgt * ns + pair_index_get(ix, sec, t2, n2, m2);
             A->data[row * A->tda + col] += val;
           }
       }
   }
 }
 
-/* Add the block K_ts (source sphere s, target sphere t) to the sector matrices Am:
- * the direct field (direct = 1) plus the wall image (wall = 1) of every mode of the
- * source, projected on the target.  Af non-NULL (direct and wall both set): the direct
- * field alone is added to Af as well, from the same evaluation (the two-sphere problem
- * without the wall that the lubrication correction subtracts, pair_mobility.c).  Ud:
- * scratch of nnode x 9 complex values. */
-static void add_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am,
-                      gsl_matrix *const *Af, const double *Rs, const double *Rt, int src, int tgt, int direct,
-                      int wall, double *coefbuf, double complex (*Ud)[3][3]) {
-  const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1);
-  fill_tables(ws, Rs, Rt, direct, wall);
+/* The nodes evaluated: every ring's half phi in [0, pi] (k <= nph/2); the others are their
+ * mirror images y -> -y (mirror_node). */
+static inline int half_node(const ewdls_pair_workspace *ws, int q) { return q % ws->nph <= ws->nph / 2; }
+
+/* Solid-harmonic tables of the image of source Rs at the nodes of target sphere Rt. */
+static void fill_image_tables(ewdls_pair_workspace *ws, const double Rs[3], const double Rt[3]) {
+  for (int q = 0; q < ws->nnode; q++) {
+    if (!half_node(ws, q)) continue;
+    const double *e = ws->er + 3 * q;
+    const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
+    const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
+    pair_solid_table(d, ws->nmax, ws->tab_i + (size_t)q * ws->ntab);
+  }
+}
+
+/* The columns at node (theta_i, -phi_k) from those at (theta_i, phi_k), 0 < k < nph/2, for
+ * source and target on the mirror plane y = 0 (docs/derivations/pair.md §2, §9): a mode on
+ * Theta_n^m has Theta_n^m(M d) = conj Theta_n^m(d), M = diag(1, -1, 1), so its pressure and
+ * potential fields obey u(M x) = M conj u(x) and its rotlet field (a pseudo-vector) u(M x) =
+ * -M conj u(x), wall images alike (the wall is mirror symmetric); with M r^ = r^', M theta^ =
+ * theta^', M phi^ = -phi^' at the mirrored node, each column's (r, theta, phi) components
+ * there are sg (r, theta, -phi), sg = +1 for the columns of mirror sector 0, -1 for sector 1. */
+static void mirror_node(ewdls_pair_workspace *ws, int ncol, int i, int k) {
+  static const double sg[6] = {1, 1, -1, -1, -1, 1}; /* columns X, Y, Z of cos, then sin */
+  const int nth = ws->nth, nph = ws->nph;
+  const size_t stride = (size_t)nth * nph;
+  for (int c = 0; c < ncol; c++) {
+    double *f = ws->fin + (size_t)(c * 3) * stride + (size_t)i * nph;
+    f[nph - k] = sg[c] * f[k];
+    f[stride + nph - k] = sg[c] * f[stride + k];
+    f[2 * stride + nph - k] = -sg[c] * f[2 * stride + k];
+  }
+}
+
+/* Add the wall image of every mode of source sphere src (at Rs), projected on the nodes of
+ * target sphere tgt (at Rt), to the sector matrices Am.  Both centres on y = 0.  (The direct
+ * blocks come from the axial frame, pair_axial.c; the image has no such symmetry.) */
+static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am, const double *Rs,
+                            const double *Rt, int src, int tgt, double *coefbuf) {
+  const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1), nph = ws->nph;
+  fill_image_tables(ws, Rs, Rt);
   double *cp[PAIR_BATCH];
   for (int c = 0; c < PAIR_BATCH; c++) cp[c] = coefbuf + (size_t)c * ncoef;
   for (int n = 1; n <= L; n++) {
@@ -275,27 +288,17 @@ static void add_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix
       const double s = ws->snm[n * (n + 1) / 2 + m];
       const int ncol = m == 0 ? 3 : 6;
       for (int q = 0; q < ws->nnode; q++) {
+        const int k = q % nph;
+        if (!half_node(ws, q)) continue;
         const double *e = ws->er + 3 * q;
         const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
-        double complex U[3][3] = {{0}};
-        if (direct) {
-          const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], x[2] - Rs[2]};
-          pair_mode_velocity(ws->tab_d + (size_t)q * ws->ntab, ws->nmax, d, n, m, U);
-          if (Af) memcpy(Ud[q], U, sizeof U);
-        }
-        if (wall) {
-          const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
-          double complex Ui[3][3];
-          pair_mode_image(ws->tab_i + (size_t)q * ws->ntab, ws->nmax, d, x[2], n, m, Ui);
-          for (int a = 0; a < 3; a++)
-            for (int k = 0; k < 3; k++) U[a][k] += Ui[a][k];
-        }
+        const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
+        double complex U[3][3];
+        pair_mode_image(ws->tab_i + (size_t)q * ws->ntab, ws->nmax, d, x[2], n, m, U);
         put_mode(ws, q, U, s, w, ncol);
+        if (k > 0 && k < nph / 2) mirror_node(ws, ncol, q / nph, k);
       }
       project_add(ws, ix, Am, src, tgt, n, m, ncol, cp);
-      if (!Af) continue;
-      for (int q = 0; q < ws->nnode; q++) put_mode(ws, q, Ud[q], s, w, ncol);
-      project_add(ws, ix, Af, src, tgt, n, m, ncol, cp);
     }
   }
 }
@@ -353,8 +356,7 @@ void pair_hcache_free(pair_hcache *c) {
 
 /* Self-image block of a sphere at height z: sector s occupies ns[s]^2 doubles
  * (row-major), sector 1 after sector 0. */
-static const double *self_image_block(ewdls_pair_workspace *ws, double z, double *coefbuf,
-                                      double complex (*Ud)[3][3]) {
+static const double *self_image_block(ewdls_pair_workspace *ws, double z, double *coefbuf) {
   pair_hcache *c = &ws->self_img;
   double *b = ws->check_leak ? NULL : pair_hcache_find(c, z);
   if (b) return b;
@@ -366,22 +368,20 @@ static const double *self_image_block(ewdls_pair_workspace *ws, double z, double
   gsl_matrix_view v0 = gsl_matrix_view_array(b, n0, n0), v1 = gsl_matrix_view_array(b + n0 * n0, n1, n1);
   gsl_matrix *Am[2] = {&v0.matrix, &v1.matrix};
   const double R[3] = {0.0, 0.0, z};
-  add_block(ws, ix, Am, NULL, R, R, 0, 0, 0, 1, coefbuf, Ud);
+  add_image_block(ws, ix, Am, R, R, 0, 0, coefbuf);
   return b;
 }
 
 /* Motions of each sector: generalized index 0..5 = Ux, Uy, Uz, Omx, Omy, Omz. */
 static const int sector_motion[2][3] = {{0, 2, 4}, {1, 3, 5}};
 
-/* Assemble (I + K) of the chosen geometry in the sector matrices Av and the
- * right-hand sides (rigid motions) in Bv; with_free (two spheres with the wall only):
- * also the same system without the wall in Afv, Bfv (see add_block). */
+/* Assemble (I + K) of the chosen geometry in the sector matrices Av and the right-hand
+ * sides (rigid motions) in Bv.  The direct blocks come from the axial frame (pair_axial.c),
+ * rotated into the laboratory frame unless the line of centres is the z axis. */
 static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, const double R[2][3], int wall,
-                    int with_free, gsl_matrix_view Av[2], gsl_matrix_view Bv[2], gsl_matrix_view Afv[2],
-                    gsl_matrix_view Bfv[2]) {
+                    gsl_matrix_view Av[2], gsl_matrix_view Bv[2]) {
   const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1);
   double *coefbuf = ws->coefbuf;
-  double complex(*Ud)[3][3] = ws->Ud;
   for (int sec = 0; sec < 2; sec++) {
     const size_t n = (size_t)nsph * ix->ns[sec];
     /* Work on contiguous storage: reuse the leading n*n doubles of A with tda = n. */
@@ -389,23 +389,30 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
     Bv[sec] = gsl_matrix_view_array(ws->B[sec]->data, n, (size_t)3 * nsph);
     gsl_matrix_set_identity(&Av[sec].matrix);
     gsl_matrix_set_zero(&Bv[sec].matrix);
-    if (with_free) {
-      Afv[sec] = gsl_matrix_view_array(ws->Af[sec]->data, n, n);
-      Bfv[sec] = gsl_matrix_view_array(ws->Bf[sec]->data, n, (size_t)3 * nsph);
-      gsl_matrix_set_identity(&Afv[sec].matrix);
-    }
   }
   gsl_matrix *Am[2] = {&Av[0].matrix, &Av[1].matrix};
-  gsl_matrix *Afm[2] = {with_free ? &Afv[0].matrix : NULL, with_free ? &Afv[1].matrix : NULL};
-  for (int src = 0; src < nsph; src++)
-    for (int tgt = 0; tgt < nsph; tgt++) {
-      const int direct = src != tgt;
-      if (!direct && !wall) continue;
-      if (direct) {
-        add_block(ws, ix, Am, with_free ? Afm : NULL, R[src], R[tgt], src, tgt, 1, wall, coefbuf, Ud);
-      } else if (ix == &ws->full) {
+  if (nsph == 2) {
+    /* the line of centres e = (R2 - R1)/s lies in the xz-plane (sphere 2 at (rho, 0, z2)) */
+    const double d[3] = {R[1][0] - R[0][0], R[1][1] - R[0][1], R[1][2] - R[0][2]};
+    const double sdist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const int rotate = !(d[0] == 0.0 && d[1] == 0.0 && d[2] > 0.0);
+    if (rotate && ix != &ws->full)
+      return ewdls_status_set(EWDLS_EINVAL, "pair solve: a rotated direct block needs every order m");
+    if (rotate) pair_rotation_build(ws, d[2] / sdist, d[0] / sdist);
+    for (int src = 0; src < 2; src++) {
+      pair_axial_block(ws, ix, src == 0 ? sdist : -sdist, ws->axial_K);
+      pair_axial_add(ws, ix, ws->axial_K, rotate, Am, src, 1 - src);
+    }
+  }
+  if (wall)
+    for (int src = 0; src < nsph; src++)
+      for (int tgt = 0; tgt < nsph; tgt++) {
+        if (src != tgt || ix != &ws->full) {
+          add_image_block(ws, ix, Am, R[src], R[tgt], src, tgt, coefbuf);
+          continue;
+        }
         /* the wall image of a sphere on itself: per height (self_image_block) */
-        const double *b = self_image_block(ws, R[src][2], coefbuf, Ud);
+        const double *b = self_image_block(ws, R[src][2], coefbuf);
         if (!b) return ewdls_status_set(EWDLS_ENOMEM, "pair solve: out of memory (height cache)");
         for (int sec = 0; sec < 2; sec++) {
           const size_t ns = (size_t)ix->ns[sec], o = (size_t)tgt * ns;
@@ -414,10 +421,7 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
             for (size_t j = 0; j < ns; j++) A->data[(o + i) * A->tda + o + j] += b[i * ns + j];
           b += ns * ns;
         }
-      } else {
-        add_block(ws, ix, Am, NULL, R[src], R[tgt], src, tgt, 0, wall, coefbuf, Ud);
       }
-    }
   /* right-hand sides: rigid motions projected on each sphere */
   {
     double *cp[PAIR_BATCH];
@@ -449,14 +453,60 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
             const int cs = t == PAIR_Z ? 1 - sec : sec;
             for (int n = 1; n <= L; n++)
               for (int m = cs; m <= n && m <= mmax; m++)
-                gsl_matrix_set(B, (size_t)j * ns + index_get(ix, sec, t, n, m), (size_t)(3 * j + a),
+                gsl_matrix_set(B, (size_t)j * ns + pair_index_get(ix, sec, t, n, m), (size_t)(3 * j + a),
                                cp[g][pair_cidx(L, t, cs, n, m)]);
           }
         }
     }
   }
-  if (with_free)
-    for (int sec = 0; sec < 2; sec++) gsl_matrix_memcpy(&Bfv[sec].matrix, &Bv[sec].matrix);
+  return EWDLS_SUCCESS;
+}
+
+/* LAPACK's LU, dgetrf/dgetrs (OpenBLAS's, blocked and tuned, when the program links it;
+ * docs/hydrodynamics.md "Convergence and cost").  Weak: programs and builds with GSL's
+ * reference CBLAS alone (ewdls-query, the sanitizer build) keep GSL's LU below. */
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info)
+    __attribute__((weak));
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
+                    const int *ipiv, double *b, const int *ldb, int *info) __attribute__((weak));
+
+/* B := A^{-1} B (A square, contiguous row-major; B n x nrhs with its tda), A overwritten;
+ * L the system's order (messages). */
+static int dense_solve(ewdls_pair_workspace *ws, gsl_matrix *A, gsl_matrix *B, int sec, int L) {
+  if (dgetrf_ && dgetrs_) {
+    /* the row-major A is the column-major A^T: factor A^T = P L U, solve (A^T)^T X = B */
+    const int n = (int)A->size1, nrhs = (int)B->size2, lda = (int)A->tda;
+    int info = 0;
+    dgetrf_(&n, &n, A->data, &lda, ws->ipiv, &info);
+    if (info > 0) return ewdls_status_set(EWDLS_EFAILED, "pair solve: singular multipole system (L = %d)", L);
+    if (info < 0) return ewdls_status_set(EWDLS_EFAILED, "pair solve: LU decomposition failed (argument %d)", -info);
+    double *b = ws->bcol; /* B column-major */
+    for (int r = 0; r < n; r++)
+      for (int c = 0; c < nrhs; c++) b[(size_t)c * n + r] = B->data[(size_t)r * B->tda + c];
+    dgetrs_("T", &n, &nrhs, A->data, &lda, ws->ipiv, b, &n, &info);
+    if (info) return ewdls_status_set(EWDLS_EFAILED, "pair solve: triangular solve failed (L = %d)", L);
+    for (int r = 0; r < n; r++)
+      for (int c = 0; c < nrhs; c++) B->data[(size_t)r * B->tda + c] = b[(size_t)c * n + r];
+    return EWDLS_SUCCESS;
+  }
+  gsl_permutation pv = {A->size1, ws->perm[sec]->data};
+  int signum;
+  gsl_permutation_init(&pv);
+  if (EWDLS_GSL(gsl_linalg_LU_decomp(A, &pv, &signum)))
+    return ewdls_status_set(EWDLS_EFAILED, "pair solve: LU decomposition failed");
+  for (size_t i = 0; i < A->size1; i++)
+    if (A->data[i * A->tda + i] == 0.0) /* what gsl_linalg_LU_svx refuses */
+      return ewdls_status_set(EWDLS_EFAILED, "pair solve: singular multipole system (L = %d)", L);
+  /* all right-hand sides at once: B := P B, then L and U by two triangular solves
+   * (level-3 BLAS instead of one pair of level-2 solves per column) */
+  for (size_t c = 0; c < B->size2; c++) {
+    gsl_vector_view col = gsl_matrix_column(B, c);
+    if (EWDLS_GSL(gsl_permute_vector(&pv, &col.vector)))
+      return ewdls_status_set(EWDLS_EFAILED, "pair solve: row permutation failed");
+  }
+  if (EWDLS_GSL(gsl_blas_dtrsm(CblasLeft, CblasLower, CblasNoTrans, CblasUnit, 1.0, A, B)) ||
+      EWDLS_GSL(gsl_blas_dtrsm(CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, 1.0, A, B)))
+    return ewdls_status_set(EWDLS_EFAILED, "pair solve: triangular solve failed (L = %d)", L);
   return EWDLS_SUCCESS;
 }
 
@@ -470,30 +520,14 @@ static int solve_system(ewdls_pair_workspace *ws, const pair_index *ix, int nsph
   for (int sec = 0; sec < 2; sec++) {
     const int ns = ix->ns[sec];
     gsl_matrix *A = &Av[sec].matrix, *B = &Bv[sec].matrix;
-    gsl_permutation pv = {A->size1, ws->perm[sec]->data};
-    int signum;
-    gsl_permutation_init(&pv);
-    if (EWDLS_GSL(gsl_linalg_LU_decomp(A, &pv, &signum)))
-      return ewdls_status_set(EWDLS_EFAILED, "pair solve: LU decomposition failed");
-    for (size_t i = 0; i < A->size1; i++)
-      if (A->data[i * A->tda + i] == 0.0) /* what gsl_linalg_LU_svx refuses */
-        return ewdls_status_set(EWDLS_EFAILED, "pair solve: singular multipole system (L = %d)", L);
-    /* all right-hand sides at once: B := P B, then L and U by two triangular solves
-     * (level-3 BLAS instead of one pair of level-2 solves per column) */
-    for (size_t c = 0; c < B->size2; c++) {
-      gsl_vector_view col = gsl_matrix_column(B, c);
-      if (EWDLS_GSL(gsl_permute_vector(&pv, &col.vector)))
-        return ewdls_status_set(EWDLS_EFAILED, "pair solve: row permutation failed");
-    }
-    if (EWDLS_GSL(gsl_blas_dtrsm(CblasLeft, CblasLower, CblasNoTrans, CblasUnit, 1.0, A, B)) ||
-        EWDLS_GSL(gsl_blas_dtrsm(CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, 1.0, A, B)))
-      return ewdls_status_set(EWDLS_EFAILED, "pair solve: triangular solve failed (L = %d)", L);
+    int st = dense_solve(ws, A, B, sec, L);
+    if (st) return st;
     for (int j = 0; j < nsph; j++)
       for (int a = 0; a < 3 * nsph; a++) {
         const int gcol = 6 * (a / 3) + sector_motion[sec][a % 3];
         const double *x = B->data;
         const size_t tda = B->tda, o = (size_t)j * ns;
-#define COEF(t, cs, n, m) x[(o + index_get(ix, sec, (t), (n), (m))) * tda + a]
+#define COEF(t, cs, n, m) x[(o + pair_index_get(ix, sec, (t), (n), (m))) * tda + a]
         double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
         if (sec == 0) {
           const double q10 = 3.0 * COEF(PAIR_X, 0, 1, 0) + COEF(PAIR_Y, 0, 1, 0);
@@ -521,7 +555,7 @@ static int solve_system(ewdls_pair_workspace *ws, const pair_index *ix, int nsph
 static int solve_geometry(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, const double R[2][3],
                           int wall, double zeta[12][12]) {
   gsl_matrix_view Av[2], Bv[2];
-  int s = assemble(ws, ix, nsph, R, wall, 0, Av, Bv, NULL, NULL);
+  int s = assemble(ws, ix, nsph, R, wall, Av, Bv);
   return s ? s : solve_system(ws, ix, nsph, Av, Bv, zeta);
 }
 
@@ -545,9 +579,9 @@ static int embed_prepare(ewdls_pair_workspace *ws, int Llow) {
   int s;
   if ((s = index_init(&ws->sub, Llow, Llow)) || (s = index_init(&ws->sub_axi, Llow, 1))) return s;
   for (int sec = 0; sec < 2; sec++) {
-    gsl_matrix **m[4] = {&ws->As[sec], &ws->Bs[sec], &ws->Afs[sec], &ws->Bfs[sec]};
+    gsl_matrix **m[2] = {&ws->As[sec], &ws->Bs[sec]};
     const size_t n = 2 * (size_t)ws->sub.ns[sec];
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 2; k++) {
       if (*m[k]) gsl_matrix_free(*m[k]);
       *m[k] = EWDLS_GSL_ALLOC(gsl_matrix_alloc(n, k % 2 ? 6 : n));
       if (!*m[k]) return ewdls_status_set(EWDLS_ENOMEM, "pair solve: out of memory (embedded order %d)", Llow);
@@ -568,7 +602,7 @@ static void embed_gather(const pair_index *ix, const pair_index *sx, int nsph, c
     for (int t = 0; t < 3; t++) {
       const int cs = t == PAIR_Z ? 1 - sec : sec;
       for (int nn = 1; nn <= sx->L; nn++)
-        for (int m = cs; m <= nn && m <= sx->mmax; m++) map[index_get(sx, sec, t, nn, m)] = index_get(ix, sec, t, nn, m);
+        for (int m = cs; m <= nn && m <= sx->mmax; m++) map[pair_index_get(sx, sec, t, nn, m)] = pair_index_get(ix, sec, t, nn, m);
     }
     Asv[sec] = gsl_matrix_view_array(As[sec]->data, n, n);
     Bsv[sec] = gsl_matrix_view_array(Bs[sec]->data, n, (size_t)3 * nsph);
@@ -582,6 +616,41 @@ static void embed_gather(const pair_index *ix, const pair_index *sx, int nsph, c
   }
 }
 
+/* zeta = Rb zl Rb^T blockwise, Rb the rotation about y taking the local z to the line of
+ * centres of sphere 2 at (rho, 0, z2) seen from sphere 1 at (0, 0, z1). */
+static void rotate_friction(double z1, double z2, double rho, const double zl[12][12], double zeta[12][12]) {
+  const double dz = z2 - z1, s = hypot(rho, dz);
+  const double sg = rho / s, cg = dz / s;
+  const double Rot[3][3] = {{cg, 0, sg}, {0, 1, 0}, {-sg, 0, cg}};
+  for (int bi = 0; bi < 4; bi++)
+    for (int bj = 0; bj < 4; bj++)
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+          double v = 0;
+          for (int c = 0; c < 3; c++)
+            for (int d = 0; d < 3; d++) v += Rot[a][c] * zl[3 * bi + c][3 * bj + d] * Rot[b][d];
+          zeta[3 * bi + a][3 * bj + b] = v;
+        }
+}
+
+/* Two spheres without the wall, solved on the line of centres (local z' = e, rotation
+ * about y, det +1), where only m <= 1 is excited, then rotated back; zeta_low non-NULL:
+ * also its embedded order ws->Llow (prepared by the caller). */
+static int free_pair(ewdls_pair_workspace *ws, double z1, double z2, double rho, double zeta[12][12],
+                     double zeta_low[12][12]) {
+  const double Rl[2][3] = {{0, 0, 0}, {0, 0, hypot(rho, z2 - z1)}};
+  gsl_matrix_view Av[2], Bv[2], Asv[2], Bsv[2];
+  double zl[12][12], zll[12][12];
+  int s = assemble(ws, &ws->axi, 2, Rl, 0, Av, Bv);
+  if (!s && zeta_low) embed_gather(&ws->axi, &ws->sub_axi, 2, Av, Bv, ws->As, ws->Bs, Asv, Bsv);
+  if (!s) s = solve_system(ws, &ws->axi, 2, Av, Bv, zl);
+  if (!s && zeta_low) s = solve_system(ws, &ws->sub_axi, 2, Asv, Bsv, zll);
+  if (s) return s;
+  rotate_friction(z1, z2, rho, (const double(*)[12])zl, zeta);
+  if (zeta_low) rotate_friction(z1, z2, rho, (const double(*)[12])zll, zeta_low);
+  return EWDLS_SUCCESS;
+}
+
 int pair_friction_embedded(ewdls_pair_workspace *ws, pair_geom geom, double z1, double z2, double rho, int Llow,
                            double zeta[12][12], double zeta_free[12][12], double zeta_low[12][12],
                            double zeta_free_low[12][12]) {
@@ -592,25 +661,19 @@ int pair_friction_embedded(ewdls_pair_workspace *ws, pair_geom geom, double z1, 
   const int two = geom == PAIR_GEOM_TWO_WALL, with_free = two && zeta_free;
   const pair_index *ix = two ? &ws->full : &ws->axi, *sx = two ? &ws->sub : &ws->sub_axi;
   const double R[2][3] = {{0, 0, z1}, {rho, 0, z2}};
-  gsl_matrix_view Av[2], Bv[2], Afv[2], Bfv[2], Asv[2], Bsv[2], Afsv[2], Bfsv[2];
-  if ((s = assemble(ws, ix, two ? 2 : 1, R, 1, with_free, Av, Bv, Afv, Bfv))) return s;
+  gsl_matrix_view Av[2], Bv[2], Asv[2], Bsv[2];
+  if ((s = assemble(ws, ix, two ? 2 : 1, R, 1, Av, Bv))) return s;
   embed_gather(ix, sx, two ? 2 : 1, Av, Bv, ws->As, ws->Bs, Asv, Bsv);
-  if (with_free) embed_gather(ix, sx, 2, Afv, Bfv, ws->Afs, ws->Bfs, Afsv, Bfsv);
   if (!s) s = solve_system(ws, ix, two ? 2 : 1, Av, Bv, zeta);
   if (!s) s = solve_system(ws, sx, two ? 2 : 1, Asv, Bsv, zeta_low);
-  if (!s && with_free) s = solve_system(ws, ix, 2, Afv, Bfv, zeta_free);
-  if (!s && with_free) s = solve_system(ws, sx, 2, Afsv, Bfsv, zeta_free_low);
+  if (!s && with_free) s = free_pair(ws, z1, z2, rho, zeta_free, zeta_free_low);
   return s;
 }
 
 int pair_friction_wall_and_free(ewdls_pair_workspace *ws, double z1, double z2, double rho,
                                 double zeta_wall[12][12], double zeta_free[12][12]) {
-  const double R[2][3] = {{0, 0, z1}, {rho, 0, z2}};
-  gsl_matrix_view Av[2], Bv[2], Afv[2], Bfv[2];
-  int s = assemble(ws, &ws->full, 2, R, 1, 1, Av, Bv, Afv, Bfv);
-  if (!s) s = solve_system(ws, &ws->full, 2, Av, Bv, zeta_wall);
-  if (!s) s = solve_system(ws, &ws->full, 2, Afv, Bfv, zeta_free);
-  return s;
+  int s = pair_friction_raw(ws, PAIR_GEOM_TWO_WALL, z1, z2, rho, zeta_wall);
+  return s ? s : free_pair(ws, z1, z2, rho, zeta_free, NULL);
 }
 
 int pair_friction_raw(ewdls_pair_workspace *ws, pair_geom geom, double z1, double z2, double rho,
@@ -625,27 +688,8 @@ int pair_friction_raw(ewdls_pair_workspace *ws, pair_geom geom, double z1, doubl
       return solve_geometry(ws, &ws->full, 1, (const double(*)[3])R, 0, zeta);
     case PAIR_GEOM_TWO_FREE_LAB:
       return solve_geometry(ws, &ws->full, 2, (const double(*)[3])R, 0, zeta);
-    case PAIR_GEOM_TWO_FREE: {
-      /* Solve on the line of centres (local z' = e, rotation about y, det +1), where
-       * only m <= 1 is excited, then rotate back: zeta = Rb zeta' Rb^T. */
-      const double dz = z2 - z1, s = hypot(rho, dz);
-      const double sg = rho / s, cg = dz / s;
-      const double Rl[2][3] = {{0, 0, 0}, {0, 0, s}};
-      double zl[12][12];
-      int st = solve_geometry(ws, &ws->axi, 2, Rl, 0, zl);
-      if (st) return st;
-      const double Rot[3][3] = {{cg, 0, sg}, {0, 1, 0}, {-sg, 0, cg}};
-      for (int bi = 0; bi < 4; bi++)
-        for (int bj = 0; bj < 4; bj++)
-          for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) {
-              double v = 0;
-              for (int c = 0; c < 3; c++)
-                for (int d = 0; d < 3; d++) v += Rot[a][c] * zl[3 * bi + c][3 * bj + d] * Rot[b][d];
-              zeta[3 * bi + a][3 * bj + b] = v;
-            }
-      return EWDLS_SUCCESS;
-    }
+    case PAIR_GEOM_TWO_FREE:
+      return free_pair(ws, z1, z2, rho, zeta, NULL);
   }
   return ewdls_status_set(EWDLS_EINVAL, "pair solve: unknown geometry %d", (int)geom);
 }

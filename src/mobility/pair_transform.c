@@ -45,6 +45,7 @@ void pair_grid_free(ewdls_pair_workspace *ws) {
   free(ws->sth);
   free(ws->cph);
   free(ws->sph);
+  free(ws->trig);
   free(ws->er);
   free(ws->et);
   free(ws->ep);
@@ -72,6 +73,7 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   ws->sth = malloc(nth_ * sizeof(double));
   ws->cph = malloc(nph * sizeof(double));
   ws->sph = malloc(nph * sizeof(double));
+  ws->trig = malloc((size_t)2 * (L + 1) * nph * sizeof(double));
   ws->er = malloc(3 * nn * sizeof(double));
   ws->et = malloc(3 * nn * sizeof(double));
   ws->ep = malloc(3 * nn * sizeof(double));
@@ -86,7 +88,7 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   gsl_integration_glfixed_table *gl = EWDLS_GSL_ALLOC(gsl_integration_glfixed_table_alloc((size_t)nth_));
   double *leg = malloc(gsl_sf_legendre_array_n((size_t)L) * sizeof(double));
   double *dleg = malloc(gsl_sf_legendre_array_n((size_t)L) * sizeof(double));
-  if (!ws->xth || !ws->wth || !ws->sth || !ws->cph || !ws->sph || !ws->er || !ws->et || !ws->ep ||
+  if (!ws->xth || !ws->wth || !ws->sth || !ws->cph || !ws->sph || !ws->trig || !ws->er || !ws->et || !ws->ep ||
       !ws->Pb || !ws->dPb || !ws->mPs || !ws->snm || !ws->fin || !ws->fout || !gl || !leg || !dleg) {
     if (gl) gsl_integration_glfixed_table_free(gl);
     free(leg);
@@ -125,6 +127,12 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
     const double ph = 2.0 * M_PI * k / nph;
     ws->cph[k] = cos(ph);
     ws->sph[k] = sin(ph);
+    for (int m = 0; m <= L; m++) {
+      /* m k reduced mod nph: the angle stays in [0, 2 pi) for an accurate cos, sin */
+      const double a = 2.0 * M_PI * (double)((m * k) % nph) / nph;
+      ws->trig[2 * ((size_t)m * nph + k)] = cos(a);
+      ws->trig[2 * ((size_t)m * nph + k) + 1] = sin(a);
+    }
   }
   for (int i = 0; i < nth_; i++)
     for (int k = 0; k < nph; k++) {
