@@ -158,8 +158,10 @@ int ewdls_db_read_err(const ewdls_db *db, const char *path, double **err,
 /* Rows [first, first + count) of dimension 0 of a floating-point dataset into buf
  * (count x the other dimensions, C order; the caller's array): a hyperslab, so only
  * the chunks holding those rows are read (one row per chunk: the /h2 layout,
- * docs/database.md "Layout").  EWDLS_EINVAL: no such dataset or rows outside it;
- * EWDLS_EFORMAT as ewdls_db_read. */
+ * docs/database.md "Layout"; in that layout with values uncompressed the stored chunks
+ * are read as they are and their Fletcher-32 checksums verified here, the same doubles
+ * and the same checks, src/db/db_rows.h).  EWDLS_EINVAL: no such dataset or rows
+ * outside it; EWDLS_EFORMAT as ewdls_db_read. */
 int ewdls_db_read_rows(const ewdls_db *db, const char *path, size_t first, size_t count, double *buf);
 
 /* A second handle on the same open file (not on its path: a file replaced under the

@@ -43,7 +43,8 @@
  *     first kd's window through a scratch buffer, later ones kept: EWDLS_GAMMA_KEEP_SLICES).
  *     The five plans of a point share its location and are evaluated together, along a
  *     Q_par scan at one Q_perp from lines (ewdls_interp_line; bitwise the plans' own
- *     results).
+ *     results); with a Q_perp hint (ewdls_gamma_table_qperp_range) the plans hold only the
+ *     Q_perp nodes the hinted points read (bitwise the same results).
  *     Outside the stored grid: EWDLS_ERANGE, message naming the quantity, the axis and
  *     its range.  Length-1 axes (a database for a single kd slice) work when the query
  *     sits on the node.
