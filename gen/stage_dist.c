@@ -46,21 +46,19 @@ static int s2_grid(size_t nk, const double *kd, size_t nqp, const double *qperp,
   return s;
 }
 
-/* The integrals at both orders (mu[0..n) at L, mu[n..2n) at the lower order into hv[0..np)
- * and hv[np..2np)) on nthreads threads: each task one set and one part of the Q_par values
- * (ewdls_dist_execute_part: bitwise the serial execute, whatever the split).  Four parts
- * per thread and set balance the Q_par values' unequal cost. */
-static int dist_execute_both(const ewdls_dist_plan *plan, size_t n, size_t np, const double (*mu)[3][3],
-                             ewdls_dist_value *hv, int nthreads) {
-  const size_t nparts = 4 * (size_t)(nthreads > 0 ? nthreads : 1);
+/* Tasks 0 .. ntasks-1 of a stage on nthreads threads, each writing only its own part of
+ * the result (so the result does not depend on who runs which); the first failure's
+ * status and message. */
+typedef int (*dist_task)(size_t t, size_t ntasks, void *arg);
+
+static int run_tasks(size_t ntasks, int nthreads, dist_task task, void *arg) {
   int status = EWDLS_SUCCESS;
   char msg[512] = "";
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
-  for (long t = 0; t < (long)(2 * nparts); t++) {
-    const size_t set = (size_t)t % 2, part = (size_t)t / 2;
-    const int s = ewdls_dist_execute_part(plan, mu + set * n, part, nparts, hv + set * np);
+  for (long t = 0; t < (long)ntasks; t++) {
+    const int s = task((size_t)t, ntasks, arg);
     if (s) {
-#pragma omp critical(ewdls_dist_execute_status)
+#pragma omp critical(ewdls_dist_task_status)
       if (!status) {
         status = s;
         snprintf(msg, sizeof msg, "%s", ewdls_status_message());
@@ -68,6 +66,31 @@ static int dist_execute_both(const ewdls_dist_plan *plan, size_t n, size_t np, c
     }
   }
   return status ? ewdls_status_set(status, "%s", msg) : EWDLS_SUCCESS;
+}
+
+/* Four parts per thread balance the Q_par values' unequal cost (the lateral kernel's
+ * oscillations, so the plan's weights and the sums, grow with Q_par). */
+#define PARTS_PER_THREAD 4
+
+/* The plan's weights, part t of ntasks (ewdls_dist_plan_weights_part: bitwise the serial
+ * plan, whatever the split): 75 s of CPU for the whole grid at the smoke preset, serial
+ * before. */
+static int weights_task(size_t t, size_t ntasks, void *plan) { return ewdls_dist_plan_weights_part(plan, t, ntasks); }
+
+/* The integrals at both orders (mu[0..n) at L, mu[n..2n) at the lower order into hv[0..np)
+ * and hv[np..2np)): task t is set t % 2 and part t / 2 of the Q_par values
+ * (ewdls_dist_execute_part: bitwise the serial execute, whatever the split). */
+typedef struct {
+  const ewdls_dist_plan *plan;
+  size_t n, np;
+  const double (*mu)[3][3];
+  ewdls_dist_value *hv;
+} execute_args;
+
+static int execute_task(size_t t, size_t ntasks, void *arg) {
+  const execute_args *a = arg;
+  const size_t set = t % 2, part = t / 2;
+  return ewdls_dist_execute_part(a->plan, a->mu + set * a->n, part, ntasks / 2, a->hv + set * a->np);
 }
 
 int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size_t nqp, const double *qperp,
@@ -85,8 +108,10 @@ int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size
   ewdls_dist_plan *plan = NULL;
   gen_step st;
   gen_step_begin(&st);
-  const int sp = ewdls_dist_plan_alloc(np, pts, &acc, &plan);
+  int sp = ewdls_dist_plan_alloc_configs(np, pts, &acc, &plan);
   free(pts);
+  const int nth = ctx->nthreads > 0 ? ctx->nthreads : 1;
+  if (!sp && (sp = run_tasks(PARTS_PER_THREAD * (size_t)nth, nth, weights_task, plan))) ewdls_dist_plan_free(plan);
   if (sp) return sp;
   size_t n;
   const double *z1, *z2, *rho;
@@ -112,7 +137,8 @@ int stage_dist_run(const stage_dist_preset *p, size_t nk, const double *kd, size
     memcpy(mu[n + i], val[i].mu12_low, sizeof mu[n + i]);
   }
   gen_step_begin(&st);
-  if ((s = dist_execute_both(plan, n, np, (const double(*)[3][3])mu, hv, ctx->nthreads))) goto done;
+  execute_args ea = {plan, n, np, (const double(*)[3][3])mu, hv};
+  if ((s = run_tasks(2 * PARTS_PER_THREAD * (size_t)nth, nth, execute_task, &ea))) goto done;
   for (size_t i = 0; i < np; i++) {
     const ewdls_result *h[4] = {&hv[i].par, &hv[i].perp, &hv[i].hi, &hv[i].hr};
     const ewdls_result *l[4] = {&hv[np + i].par, &hv[np + i].perp, &hv[np + i].hi, &hv[np + i].hr};

@@ -1,7 +1,7 @@
 /* steps.h: wall and CPU time of every step of `ewdls-gen build` on stderr, beside the
  * progress lines (progress.h), so that a job log shows where the time goes, also
- * between the stages (cache saves, planning, writing; docs/generator.md "Where the time
- * goes").  One line per step as it ends:
+ * between the stages (cache saves, planning, writing; docs/accuracy.md §5, "Where the
+ * time goes").  One line per step as it ends:
  *   ewdls-gen: time STEP: wall W s, cpu C s
  * CPU time is the process's (all threads, CLOCK_PROCESS_CPUTIME_ID), so cpu/wall is the
  * number of cores the step kept busy.  gen_steps_total's last lines give the whole run

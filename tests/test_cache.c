@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -223,6 +224,43 @@ int main(void) {
   EWDLS_CHECK(ewdls_cache_load(h3, pd) == EWDLS_SUCCESS && ewdls_cache_size(h3) == N, "file holds the union: %zu",
               ewdls_cache_size(h3));
   ewdls_cache_free(h1), ewdls_cache_free(h2), ewdls_cache_free(h3);
+  /* an update of the file the cache itself wrote last, unchanged since, reads nothing
+   * back and, with no new entry, writes nothing (the same inode and times); once another
+   * writer has replaced the file, the update merges it again (no sample lost) */
+  remove(pd);
+  ewdls_cache *o1 = cache_new("solver-x"), *o2 = cache_new("solver-x"), *o3 = cache_new("solver-x");
+  for (int i = 0; i < N; i++) {
+    entry(i, &k, &v);
+    ewdls_cache_insert(i < N / 3 ? o1 : i < 2 * N / 3 ? o2 : o3, &k, &v);
+  }
+  struct stat st0, st1;
+  EWDLS_CHECK(ewdls_cache_update(o1, pd, "test", "0", "none") == EWDLS_SUCCESS && stat(pd, &st0) == 0 &&
+                  ewdls_cache_update(o1, pd, "test", "0", "none") == EWDLS_SUCCESS && stat(pd, &st1) == 0 &&
+                  st0.st_ino == st1.st_ino && st0.st_mtim.tv_nsec == st1.st_mtim.tv_nsec &&
+                  st0.st_mtim.tv_sec == st1.st_mtim.tv_sec,
+              "an update with nothing new leaves its own file as it is");
+  EWDLS_CHECK(ewdls_cache_update(o2, pd, "test", "0", "none") == EWDLS_SUCCESS && ewdls_cache_size(o2) == 2 * N / 3,
+              "a second writer merges the first's file: %zu", ewdls_cache_size(o2));
+  /* o1's own file was replaced: with one new entry, its update must read o2's first */
+  for (int i = 2 * N / 3; i < 2 * N / 3 + 1; i++) {
+    entry(i, &k, &v);
+    ewdls_cache_insert(o1, &k, &v);
+  }
+  EWDLS_CHECK(ewdls_cache_update(o1, pd, "test", "0", "none") == EWDLS_SUCCESS && ewdls_cache_size(o1) == 2 * N / 3 + 1,
+              "an update after another writer's merges its samples: %zu", ewdls_cache_size(o1));
+  /* o1 synced again: o3's entries arrive by o3's update; o1 adds nothing, o3 everything */
+  EWDLS_CHECK(ewdls_cache_update(o3, pd, "test", "0", "none") == EWDLS_SUCCESS && ewdls_cache_size(o3) == N,
+              "third writer: the union %zu", ewdls_cache_size(o3));
+  ewdls_cache *o4 = cache_new("solver-x");
+  EWDLS_CHECK(ewdls_cache_update(o1, pd, "test", "0", "none") == EWDLS_SUCCESS && ewdls_cache_size(o1) == N &&
+                  ewdls_cache_load(o4, pd) == EWDLS_SUCCESS && ewdls_cache_size(o4) == N,
+              "the file and the first writer hold all %d: %zu, %zu", N, ewdls_cache_size(o4), ewdls_cache_size(o1));
+  /* a cache loaded from the file and updated with nothing new leaves it as it is */
+  EWDLS_CHECK(stat(pd, &st0) == 0 && ewdls_cache_update(o4, pd, "test", "0", "none") == EWDLS_SUCCESS &&
+                  stat(pd, &st1) == 0 && st0.st_ino == st1.st_ino && st0.st_mtim.tv_nsec == st1.st_mtim.tv_nsec &&
+                  st0.st_mtim.tv_sec == st1.st_mtim.tv_sec,
+              "an update after a load with nothing new leaves the file as it is");
+  ewdls_cache_free(o1), ewdls_cache_free(o2), ewdls_cache_free(o3), ewdls_cache_free(o4);
   /* a file of another solver is stale: update replaces it */
   ewdls_cache *y = cache_new("solver-y");
   entry(1, &k, &v);

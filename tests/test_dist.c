@@ -204,6 +204,33 @@ static void test_synthetic(void) {
   }
   EWDLS_CHECK(ewdls_dist_execute_part(P, (const double(*)[3][3])mu, 3, 3, v2) == EWDLS_EINVAL, "part 3 of 3 refused");
   EWDLS_CHECK(ewdls_dist_execute_part(P, (const double(*)[3][3])mu, 0, 0, v2) == EWDLS_EINVAL, "0 parts refused");
+  /* the plan's weights in parts (the generator's threads): 2, 3 and 7 parts (more than
+   * the 4 Q_par values, 4 kd values and 6 (kd, Q_perp) pairs: empty parts), computed in
+   * reverse order, give the same configurations and bitwise the same execute */
+  const size_t wsplits[3] = {2, 3, 7};
+  for (int k = 0; k < 3; k++) {
+    ewdls_dist_plan *Q = NULL;
+    int st = ewdls_dist_plan_alloc_configs(np, pts, &acc, &Q);
+    EWDLS_CHECK(st == 0 && Q, "configurations of the plan in %zu parts: %s", wsplits[k], ewdls_status_message());
+    if (!Q) continue;
+    size_t nq;
+    const double *qz1, *qz2, *qrho;
+    ewdls_dist_plan_configs(Q, &nq, &qz1, &qz2, &qrho);
+    EWDLS_CHECK(nq == n && memcmp(qz1, z1, n * sizeof *z1) == 0 && memcmp(qz2, z2, n * sizeof *z2) == 0 &&
+                    memcmp(qrho, rho, n * sizeof *rho) == 0,
+                "plan in %zu parts: the configurations of the whole plan", wsplits[k]);
+    /* all parts but part 0 first: the plan is incomplete and execute refuses it */
+    for (size_t part = wsplits[k]; part-- > 1;) st |= ewdls_dist_plan_weights_part(Q, part, wsplits[k]);
+    EWDLS_CHECK(st == 0 && ewdls_dist_execute(Q, (const double(*)[3][3])mu, v2) == EWDLS_EINVAL,
+                "plan without its part 0 of %zu refused by execute", wsplits[k]);
+    st |= ewdls_dist_plan_weights_part(Q, 0, wsplits[k]);
+    memset(v2, 0xff, sizeof v2);
+    EWDLS_CHECK(st == 0 && ewdls_dist_execute(Q, (const double(*)[3][3])mu, v2) == 0 && memcmp(v, v2, sizeof v) == 0,
+                "plan weights in %zu parts: execute bitwise the whole plan's", wsplits[k]);
+    EWDLS_CHECK(ewdls_dist_plan_weights_part(Q, wsplits[k], wsplits[k]) == EWDLS_EINVAL, "weights part %zu of %zu refused",
+                wsplits[k], wsplits[k]);
+    ewdls_dist_plan_free(Q);
+  }
   free(mu);
   ewdls_dist_plan_free(P);
 }

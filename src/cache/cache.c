@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "ewdls_db.h"
@@ -23,13 +24,62 @@ typedef struct {
   ewdls_cache_value v;
 } entry;
 
+/* Which file a path names now: device, inode, size and both time stamps (ns).  A save
+ * replaces the file by a rename, so the next writer's file has another inode or other
+ * times; equal identities mean the same file, untouched. */
+typedef struct {
+  dev_t dev;
+  ino_t ino;
+  off_t size;
+  struct timespec mtim, ctim;
+} file_id;
+
+/* The file that c last wrote, or loaded (sync_path: its path, NULL if none): c holds
+ * every entry of it as long as that file is unchanged (entries are never removed), and
+ * exactly its entries while c->n == sync_n.  An update of that path finds it unchanged
+ * under the lock and skips reading it back (about 12 % of a save's CPU time, the load in
+ * tests/bench/bench_cache.c; docs/accuracy.md §5 "Where the time goes"), or skips the
+ * save altogether when nothing was added (a rerun on a full cache). */
+#define SYNC_NONE ((size_t)-1)
+
 struct ewdls_cache {
   char *solver;
   entry *e;     /* entries in insertion order */
   size_t n, cap;
   size_t *slot; /* hash slots: entry index + 1, 0 = empty; nslot a power of two */
   size_t nslot;
+  char *sync_path;
+  file_id sync_id;
+  size_t sync_n; /* c->n when c held exactly the file's entries, else SYNC_NONE */
 };
+
+static int file_id_get(const char *path, file_id *id) {
+  struct stat st;
+  if (stat(path, &st) != 0) return 0;
+  *id = (file_id){st.st_dev, st.st_ino, st.st_size, st.st_mtim, st.st_ctim};
+  return 1;
+}
+
+static int file_id_eq(const file_id *a, const file_id *b) {
+  return a->dev == b->dev && a->ino == b->ino && a->size == b->size && a->mtim.tv_sec == b->mtim.tv_sec &&
+         a->mtim.tv_nsec == b->mtim.tv_nsec && a->ctim.tv_sec == b->ctim.tv_sec && a->ctim.tv_nsec == b->ctim.tv_nsec;
+}
+
+/* Remember path (identity id) as c's synced file; n: c->n if c holds exactly its entries,
+ * else SYNC_NONE.  Out of memory only forgets (the next update reads the file again). */
+static void sync_set(ewdls_cache *c, const char *path, const file_id *id, size_t n) {
+  if (!c->sync_path || strcmp(c->sync_path, path) != 0) {
+    free(c->sync_path);
+    c->sync_path = strdup(path);
+  }
+  c->sync_id = *id;
+  c->sync_n = c->sync_path ? n : SYNC_NONE;
+}
+
+/* 1 if the file at path is c's synced file, unchanged (id: its identity now). */
+static int sync_unchanged(const ewdls_cache *c, const char *path, const file_id *id) {
+  return c->sync_path && strcmp(c->sync_path, path) == 0 && file_id_eq(&c->sync_id, id);
+}
 
 /* splitmix64 finaliser (Steele, Lea & Flood 2014): mixes the key's bit patterns. */
 static uint64_t mix(uint64_t x) {
@@ -77,6 +127,7 @@ int ewdls_cache_alloc(const char *solver_id, ewdls_cache **out) {
   if (c) c->solver = strdup(solver_id);
   if (c) c->nslot = 1024;
   if (c) c->slot = calloc(c->nslot, sizeof *c->slot);
+  if (c) c->sync_n = SYNC_NONE;
   if (!c || !c->solver || !c->slot) {
     ewdls_cache_free(c);
     return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the mobility cache");
@@ -90,6 +141,7 @@ void ewdls_cache_free(ewdls_cache *c) {
   free(c->solver);
   free(c->e);
   free(c->slot);
+  free(c->sync_path);
   free(c);
 }
 
@@ -167,6 +219,11 @@ int ewdls_cache_insert(ewdls_cache *c, const ewdls_cache_key *key, const ewdls_c
 
 int ewdls_cache_load(ewdls_cache *c, const char *path) {
   if (!c || !path) return ewdls_status_set(EWDLS_EINVAL, "ewdls_cache_load: NULL argument");
+  /* the identity before the file is opened: if a writer replaces it in between, the
+   * recorded identity is the old file's, which only makes the next update read again */
+  file_id id;
+  const int have_id = file_id_get(path, &id);
+  const size_t n_before = c->n;
   ewdls_db *db = NULL;
   int s = ewdls_db_open(path, &db);
   if (s) return s;
@@ -208,6 +265,7 @@ int ewdls_cache_load(ewdls_cache *c, const char *path) {
     }
     s = ewdls_cache_insert(c, &kk, &v);
   }
+  if (!s && have_id) sync_set(c, path, &id, n_before == 0 ? c->n : SYNC_NONE);
 done:
   free(solver);
   free(key);
@@ -315,13 +373,23 @@ int ewdls_cache_update(ewdls_cache *c, const char *path, const char *program, co
   const int lock = lock_acquire(path);
   if (lock < 0) return EWDLS_EIO;
   int s = EWDLS_SUCCESS;
-  if (access(path, F_OK) == 0) {
+  file_id id;
+  if (file_id_get(path, &id) && sync_unchanged(c, path, &id)) {
+    /* the file is the one c last wrote or loaded, untouched since (under the lock no
+     * writer can replace it now): c holds all of it, nothing to read back; and if c
+     * gained nothing since it held exactly the file, the file is c already */
+    if (c->n == c->sync_n) {
+      close(lock);
+      return EWDLS_SUCCESS;
+    }
+  } else if (access(path, F_OK) == 0) {
     /* A failed load leaves c holding only valid entries (each is inserted whole after
      * its checks), so the samples merged before the failure do no harm. */
     s = ewdls_cache_load(c, path);
     if (s == EWDLS_EINVAL) s = EWDLS_SUCCESS; /* another solver's file: stale, replaced */
   }
-  if (!s && c->n) s = write_file(c, path, program, version, commit);
+  if (!s && c->n && !(s = write_file(c, path, program, version, commit)) && file_id_get(path, &id))
+    sync_set(c, path, &id, c->n); /* under the lock: the file just renamed into place */
   close(lock);
   return s;
 }

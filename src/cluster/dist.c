@@ -56,6 +56,13 @@ struct ewdls_dist_plan {
   double *wu, *wuh;          /* [nk][nu] */
   double *wdc, *wdch, *wds, *wdsh; /* [nkp][nd] */
   int tail_pow[2];
+  /* panel edges of u and delta (u_edges, d_edges): nup, ndp panels, the first ncp of
+   * delta in angle; kept for the weights, computed after the configurations */
+  double ue[64], de[64];
+  int nup, ndp, ncp;
+  /* weights done (ewdls_dist_plan_weights_part): per q (lateral), per k (u), per (k, p)
+   * (delta); each part writes its own flags, so parts on threads do not race */
+  unsigned char *q_done, *k_done, *kp_done;
 };
 
 /* ------------------------------------------------------------ presets */
@@ -293,6 +300,9 @@ void ewdls_dist_plan_free(ewdls_dist_plan *P) {
   free(P->wdch);
   free(P->wds);
   free(P->wdsh);
+  free(P->q_done);
+  free(P->k_done);
+  free(P->kp_done);
   free(P);
 }
 
@@ -340,8 +350,8 @@ static size_t distinct_index(double *list, size_t *n, double x, double y, int st
   return (*n)++;
 }
 
-int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_dist_accuracy *acc,
-                          ewdls_dist_plan **out) {
+int ewdls_dist_plan_alloc_configs(size_t np, const ewdls_dist_point *pts, const ewdls_dist_accuracy *acc,
+                                  ewdls_dist_plan **out) {
   *out = NULL;
   if (!pts || !acc || np == 0)
     return ewdls_status_set(EWDLS_EINVAL, "ewdls_dist_plan_alloc: empty point list or NULL argument");
@@ -354,10 +364,7 @@ int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_di
                               pts[i].kd, pts[i].qpar, pts[i].qperp);
   }
   ewdls_dist_plan *P = calloc(1, sizeof *P);
-  gsl_integration_glfixed_table *gl = EWDLS_GSL_ALLOC(gsl_integration_glfixed_table_alloc(GL_N));
-  gsl_integration_workspace *w1 = EWDLS_GSL_ALLOC(gsl_integration_workspace_alloc(2000));
-  int fail = !P || !gl || !w1;
-  int gsl_st = GSL_SUCCESS;
+  int fail = !P;
   if (fail) goto done;
   P->np = np;
   P->N = acc->n_rho;
@@ -396,13 +403,14 @@ int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_di
   P->Nc = Nc;
   const int Nch = Nc / 2;
   /* (u, delta) nodes: shared panel ends, global index panel*Nz + j. */
-  double ue[64], de[64];
+  double *const ue = P->ue, *const de = P->de;
   /* contact region: the lateral kernel J_n(q rho_min) makes T oscillate in theta with phase
    * rate <= 2 q; at most 0.4 n_z rad per panel (measured: 1e-8 with the identity test). */
   int ncp = (int)ceil(M_PI * qmax / (0.4 * Nz));
   if (ncp < 1) ncp = 1;
   if (ncp > 40) ncp = 40;
   int nup = u_edges(acc->tail / kmin, ue), ndp = d_edges(2.0 * acc->tail / kmin, ncp, de);
+  P->nup = nup, P->ndp = ndp, P->ncp = ncp;
   P->nu = (size_t)nup * Nz + 1;
   P->nd = (size_t)ndp * Nz + 1;
   P->u = malloc(P->nu * sizeof *P->u);
@@ -482,7 +490,47 @@ int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_di
   P->wcom_h = calloc((size_t)P->K * nq * 3 * sh, sizeof(double));
   P->tailI = calloc((size_t)(P->K + 1) * nq * 3 * 2, sizeof(double));
   if (!P->wfirst || !P->wfirst_h || !P->wcom || !P->wcom_h || !P->tailI) { fail = 1; goto done; }
-  for (size_t iq = 0; iq < nq; iq++) {
+  /* (u, delta) weights: per distinct k (u) and per distinct (k, p) (delta) */
+  P->wu = calloc(P->nk * P->nu, sizeof(double));
+  P->wuh = calloc(P->nk * P->nu, sizeof(double));
+  P->wdc = calloc(P->nkp * P->nd, sizeof(double));
+  P->wdch = calloc(P->nkp * P->nd, sizeof(double));
+  P->wds = calloc(P->nkp * P->nd, sizeof(double));
+  P->wdsh = calloc(P->nkp * P->nd, sizeof(double));
+  if (!P->wu || !P->wuh || !P->wdc || !P->wdch || !P->wds || !P->wdsh) { fail = 1; goto done; }
+  P->q_done = calloc(P->nq, 1);
+  P->k_done = calloc(P->nk, 1);
+  P->kp_done = calloc(P->nkp, 1);
+  if (!P->q_done || !P->k_done || !P->kp_done) fail = 1;
+done:
+  if (fail) {
+    ewdls_dist_plan_free(P);
+    return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the H2_dist plan");
+  }
+  *out = P;
+  return EWDLS_SUCCESS;
+}
+
+/* The weights of the q values, k values and (k, p) pairs with index = part (mod nparts):
+ * each is computed alone into its own slice of the arrays, by the same operations in the
+ * same order whatever the split, so the plan is bitwise that of one part. */
+int ewdls_dist_plan_weights_part(ewdls_dist_plan *P, size_t part, size_t nparts) {
+  if (!P) return ewdls_status_set(EWDLS_EINVAL, "ewdls_dist_plan_weights_part: NULL plan");
+  if (nparts == 0 || part >= nparts)
+    return ewdls_status_set(EWDLS_EINVAL, "ewdls_dist_plan_weights_part: part %zu of %zu", part, nparts);
+  gsl_integration_glfixed_table *gl = EWDLS_GSL_ALLOC(gsl_integration_glfixed_table_alloc(GL_N));
+  gsl_integration_workspace *w1 = EWDLS_GSL_ALLOC(gsl_integration_workspace_alloc(2000));
+  if (!gl || !w1) {
+    gsl_integration_glfixed_table_free(gl);
+    gsl_integration_workspace_free(w1);
+    return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the H2_dist plan's weights");
+  }
+  int gsl_st = GSL_SUCCESS;
+  const int N = P->N, Nh = N / 2, Nz = P->Nz, Nc = P->Nc, Nch = Nc / 2;
+  const int nup = P->nup, ndp = P->ndp, ncp = P->ncp;
+  const double *const ue = P->ue, *const de = P->de;
+  const size_t nq = P->nq, sf = (size_t)N + 1, sh = (size_t)Nh + 1, sfc = (size_t)Nc + 1, shc = (size_t)Nch + 1;
+  for (size_t iq = part; iq < nq; iq += nparts) {
     const double q = P->q[iq];
     for (size_t j = 0; j < P->nd; j++) {
       size_t b = (j * nq + iq) * 3;
@@ -511,16 +559,8 @@ int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_di
           P->tailI[(((size_t)m * nq + iq) * 3 + n) * 2 + t] = pow(q, p - 2) * v;
         }
   }
-  /* (u, delta) weights: per distinct k (u) and per distinct (k, p) (delta) */
-  P->wu = calloc(P->nk * P->nu, sizeof(double));
-  P->wuh = calloc(P->nk * P->nu, sizeof(double));
-  P->wdc = calloc(P->nkp * P->nd, sizeof(double));
-  P->wdch = calloc(P->nkp * P->nd, sizeof(double));
-  P->wds = calloc(P->nkp * P->nd, sizeof(double));
-  P->wdsh = calloc(P->nkp * P->nd, sizeof(double));
-  if (!P->wu || !P->wuh || !P->wdc || !P->wdch || !P->wds || !P->wdsh) { fail = 1; goto done; }
   const int nzh = Nz / 2;
-  for (size_t i = 0; i < P->nk; i++) {
+  for (size_t i = part; i < P->nk; i += nparts) {
     zpar zp = {P->k[i], 0.0};
     double wf[2 * (NZ_MAX + 1)], wh[2 * (NZ_MAX / 2 + 1)];
     for (int p = 0; p < nup; p++) {
@@ -531,7 +571,7 @@ int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_di
       for (int j = 0; j <= nzh; j++) P->wuh[i * P->nu + (size_t)p * Nz + 2 * j] += wh[j];
     }
   }
-  for (size_t i = 0; i < P->nkp; i++) {
+  for (size_t i = part; i < P->nkp; i += nparts) {
     zpar zp = {P->kp[2 * i], P->kp[2 * i + 1]};
     double wf[2 * (NZ_MAX + 1)], wh[2 * (NZ_MAX / 2 + 1)];
     for (int p = 0; p < ndp; p++) {
@@ -549,19 +589,24 @@ int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_di
       }
     }
   }
-done:
   gsl_integration_glfixed_table_free(gl);
   gsl_integration_workspace_free(w1);
-  if (fail) {
-    ewdls_dist_plan_free(P);
-    return ewdls_status_set(EWDLS_ENOMEM, "out of memory for the H2_dist plan");
-  }
-  if (gsl_st) {
-    ewdls_dist_plan_free(P);
+  if (gsl_st)
     return ewdls_status_set(EWDLS_EFAILED, "H2_dist plan: lateral tail integral failed (%s)", gsl_strerror(gsl_st));
-  }
-  *out = P;
+  for (size_t i = part; i < nq; i += nparts) P->q_done[i] = 1;
+  for (size_t i = part; i < P->nk; i += nparts) P->k_done[i] = 1;
+  for (size_t i = part; i < P->nkp; i += nparts) P->kp_done[i] = 1;
   return EWDLS_SUCCESS;
+}
+
+int ewdls_dist_plan_alloc(size_t np, const ewdls_dist_point *pts, const ewdls_dist_accuracy *acc,
+                          ewdls_dist_plan **out) {
+  int s = ewdls_dist_plan_alloc_configs(np, pts, acc, out);
+  if (!s && (s = ewdls_dist_plan_weights_part(*out, 0, 1))) {
+    ewdls_dist_plan_free(*out);
+    *out = NULL;
+  }
+  return s;
 }
 
 void ewdls_dist_plan_configs(const ewdls_dist_plan *P, size_t *n, const double **z1,
@@ -649,6 +694,16 @@ static void lateral(const ewdls_dist_plan *P, size_t pr, size_t j, size_t iq,
   Te[C_Y] = te[4][1];
 }
 
+static int plan_weights_done(const ewdls_dist_plan *P) {
+  for (size_t i = 0; i < P->nq; i++)
+    if (!P->q_done[i]) return 0;
+  for (size_t i = 0; i < P->nk; i++)
+    if (!P->k_done[i]) return 0;
+  for (size_t i = 0; i < P->nkp; i++)
+    if (!P->kp_done[i]) return 0;
+  return 1;
+}
+
 int ewdls_dist_execute(const ewdls_dist_plan *P, const double (*mu)[3][3], ewdls_dist_value *out) {
   return ewdls_dist_execute_part(P, mu, 0, 1, out);
 }
@@ -658,6 +713,9 @@ int ewdls_dist_execute_part(const ewdls_dist_plan *P, const double (*mu)[3][3], 
   if (!P || !mu || !out) return ewdls_status_set(EWDLS_EINVAL, "ewdls_dist_execute: NULL argument");
   if (nparts == 0 || part >= nparts)
     return ewdls_status_set(EWDLS_EINVAL, "ewdls_dist_execute_part: part %zu of %zu", part, nparts);
+  if (!plan_weights_done(P))
+    return ewdls_status_set(EWDLS_EINVAL, "ewdls_dist_execute: the plan's weights are incomplete "
+                            "(ewdls_dist_plan_weights_part not called for every part)");
   for (size_t i = 0; i < P->nconf; i++)
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++)

@@ -33,6 +33,7 @@
  * Plan / execute (FFTW style): the plan lists the configurations; the caller evaluates
  * ewdls_pair_mobility there (any order, threads, cache); execute sums in a fixed order
  * (bitwise reproducible).  A plan is read-only during execute: one plan, many threads.
+ * Its weights can be computed on threads too (ewdls_dist_plan_weights_part).
  * No static mutable state.
  *
  * EWDLS-facing units: points are (kd, qpar, qperp) = (kappa d, Q_par d, Q_perp d).
@@ -67,6 +68,22 @@ typedef struct ewdls_dist_plan ewdls_dist_plan;
 int ewdls_dist_plan_alloc(size_t npoints, const ewdls_dist_point *points, const ewdls_dist_accuracy *acc,
                           ewdls_dist_plan **plan);
 void ewdls_dist_plan_free(ewdls_dist_plan *plan);
+
+/* The same plan in two steps, for callers with threads: the configurations first, then
+ * the quadrature weights in parts.  The weights are most of a plan's cost (about 1e8
+ * Bessel-function values for the generator's whole grid: 75 s of CPU at the smoke
+ * preset, docs/accuracy.md §5 "Where the time goes"); they are independent per Q_par
+ * value, per kd and per (kd, Q_perp) pair, and part p of n computes those whose index is
+ * p mod n.  ewdls_dist_plan_alloc_configs gives a plan whose configurations
+ * (ewdls_dist_plan_configs) are complete and whose weights are not; after
+ * ewdls_dist_plan_weights_part for every part 0 .. nparts-1 (any order, distinct parts on
+ * concurrent threads: each writes only its own slices) the plan is bitwise that of
+ * ewdls_dist_plan_alloc (= the two steps with nparts = 1).  Execute refuses a plan with
+ * missing parts (EWDLS_EINVAL).  weights_part: EWDLS_EINVAL for part >= nparts,
+ * EWDLS_ENOMEM, EWDLS_EFAILED if a tail integral failed (then free the plan). */
+int ewdls_dist_plan_alloc_configs(size_t npoints, const ewdls_dist_point *points, const ewdls_dist_accuracy *acc,
+                                  ewdls_dist_plan **plan);
+int ewdls_dist_plan_weights_part(ewdls_dist_plan *plan, size_t part, size_t nparts);
 
 /* The configurations to sample: arrays of length *n owned by the plan, units a,
  * z1[i] <= z2[i], rho[i] >= rho_min(z1, z2) (admissible for ewdls_pair_mobility). */

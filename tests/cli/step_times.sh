@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ewdls-gen build reports the wall and CPU time of every step on stderr (gen/steps.h,
-# docs/generator.md "Where the time goes"): the mobility stages (cache lookup, solve,
+# docs/accuracy.md §5 "Where the time goes"): the mobility stages (cache lookup, solve,
 # cache saves), the steps between them (distinct-part plan, H2 integrals, s2_dist), the
 # kd stages, the writing of each group and the commit, then the total and the time no
 # step covered.  Checked on a small scene with every stage (smoke preset: seconds):
