@@ -147,7 +147,7 @@ int gen_cmd_build(int argc, char **argv) {
   samples_dry dry_report = {.nrow = 0};
   /* a dry run reads --cache (to count what is there) and writes nothing */
   samples_ctx ctx = {NULL, dry ? NULL : cache_opt ? cache_opt : ckpt, (int)th, shard_i, shard_n, 0, 0,
-                     dry ? &dry_report : NULL, {0, 0.0, 0.0}};
+                     dry ? &dry_report : NULL, {0, 0.0, 0.0}, NULL};
   ewdls_db_writer *w = NULL;
   double *gap = NULL, *dself = NULL, *hbuf = NULL;
   char *params = NULL;
@@ -187,6 +187,7 @@ int gen_cmd_build(int argc, char **argv) {
    * --out). */
   double go = owner && complete && c2 && out ? 1.0 : 0.0;
   if (gen_mpi_bcast(&go, 1)) { s = ewdls_status_set(EWDLS_EFAILED, "MPI failed (a rank was lost)"); goto fail; }
+  if (owner && (shard_n > 1 || !complete || !c2) && (s = samples_save_wait(&ctx))) goto fail;
   if (owner && (shard_n > 1 || !complete || !c2))
     fprintf(stderr,
             "ewdls-gen build: shard %d/%d: %zu samples computed, %zu reused; cache %s holds %zu.\n"
@@ -209,7 +210,9 @@ int gen_cmd_build(int argc, char **argv) {
     gen_step_end(&st, NULL, "g2");
   }
   if (!owner) goto done; /* a worker rank: its samples and kd rows went to rank 0 */
-  /* 3. the tables */
+  /* 3. the tables, once the last stage's final cache save (in the background since) is
+   * done: a failed save fails the run before its database, as it did before */
+  if ((s = samples_save_wait(&ctx))) goto fail;
   gen_step_begin(&st);
   if ((s = gen_provenance_json(&sc, preset, dpreset, &params))) goto fail;
   if ((s = ewdls_db_writer_alloc(out, &w))) goto fail;
@@ -244,6 +247,14 @@ int gen_cmd_build(int argc, char **argv) {
           ctx.reused);
 done: /* s == 0 on every path that jumps here; fail: s set */
 fail:
+  {
+    /* never free the cache under a save still running; a failure's message stays */
+    char keep[600];
+    snprintf(keep, sizeof keep, "%s", ewdls_status_message());
+    const int sw = samples_save_wait(&ctx);
+    if (!s) s = sw;
+    else if (sw) ewdls_status_set(s, "%s", keep);
+  }
   gen_cleanup_clear();
   ewdls_db_writer_free(w); /* an uncommitted writer removes its temporary file */
   gen_kd_values_free(&g1v);

@@ -3,6 +3,7 @@
 #include "samples.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +40,68 @@ int samples_save(samples_ctx *ctx) {
   if (!ctx->save_path) return EWDLS_SUCCESS;
   /* merged with the samples other runs saved there meanwhile, under the cache lock */
   return ewdls_cache_update(ctx->cache, ctx->save_path, "ewdls-gen", EWDLS_VERSION, EWDLS_GIT_COMMIT);
+}
+
+/* The stage-final save in the background (samples.h). */
+struct samples_bg {
+  pthread_t thread;
+  samples_ctx *ctx;
+  char stage[32];
+  int status;
+  char msg[600]; /* the save's message (status messages are per thread) */
+  double wall, cpu; /* the save's own time: monotonic, and this thread's CPU */
+};
+
+static double thread_cpu(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void *bg_save(void *arg) {
+  struct samples_bg *b = arg;
+  const double w0 = now(), c0 = thread_cpu();
+  b->status = samples_save(b->ctx);
+  if (b->status) snprintf(b->msg, sizeof b->msg, "%s", ewdls_status_message());
+  b->wall = now() - w0;
+  b->cpu = thread_cpu() - c0;
+  return NULL;
+}
+
+/* Start the final save of `stage` in the background; saved at once if no thread can be
+ * started. */
+static int save_start(samples_ctx *ctx, const char *stage) {
+  if (!ctx->save_path) return EWDLS_SUCCESS;
+  struct samples_bg *b = calloc(1, sizeof *b);
+  if (b) {
+    b->ctx = ctx;
+    snprintf(b->stage, sizeof b->stage, "%s", stage);
+    if (pthread_create(&b->thread, NULL, bg_save, b) == 0) {
+      ctx->bg = b;
+      return EWDLS_SUCCESS;
+    }
+    free(b);
+  }
+  gen_step st;
+  gen_step_begin(&st);
+  const int s = samples_save(ctx);
+  gen_step_end(&st, NULL, "%s: final cache save", stage);
+  return s;
+}
+
+int samples_save_wait(samples_ctx *ctx) {
+  struct samples_bg *b = ctx->bg;
+  if (!b) return EWDLS_SUCCESS;
+  gen_step st;
+  gen_step_begin(&st);
+  pthread_join(b->thread, NULL);
+  ctx->bg = NULL;
+  gen_step_end(&st, NULL, "%s: waiting for its final cache save", b->stage);
+  gen_step_print_background(b->wall, b->cpu, "%s: final cache save", b->stage);
+  const int s = b->status;
+  if (s) ewdls_status_set(s, "%s", b->msg);
+  free(b);
+  return s;
 }
 
 /* Tiers (units a), from the convergence of the solver (docs/hydrodynamics.md and
@@ -238,6 +301,8 @@ void samples_dry_print(const samples_dry *d, int nthreads) {
 
 int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache_key *keys, ewdls_cache_value *out,
                 int *complete) {
+  int ws = samples_save_wait(ctx); /* the previous stage's final save: the cache is ours again */
+  if (ws) return ws;
   size_t *todo = malloc((n ? n : 1) * sizeof *todo), ntodo = 0, navail = 0;
   samples_solver sv;
   int status = samples_solver_init(&sv, ctx->nthreads);
@@ -288,12 +353,11 @@ int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache
   snprintf(msg, sizeof msg, "%s", ewdls_status_message());
   /* a job of several ranks saves its finished samples also after a failure (a rank
    * that died, docs/generator.md "On a cluster") */
-  if (gen_mpi_rank() == 0 && (!status || gen_mpi_size() > 1)) {
-    gen_step_begin(&st);
-    const int s = samples_save(ctx);
-    if (ctx->save_path) gen_step_end(&st, NULL, "%s: final cache save", stage);
-    if (!status) status = s;
-    else ewdls_status_set(status, "%s", msg);
+  if (gen_mpi_rank() == 0 && !status) {
+    status = save_start(ctx, stage); /* in the background: nothing inserts until the next stage */
+  } else if (gen_mpi_rank() == 0 && gen_mpi_size() > 1) {
+    samples_save(ctx); /* the samples of the ranks that finished, now: the job is ending */
+    ewdls_status_set(status, "%s", msg);
   }
   samples_solver_free(&sv);
   free(todo);

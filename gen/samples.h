@@ -64,6 +64,7 @@ typedef struct {
   size_t computed, reused; /* counters, summed over calls */
   samples_dry *dry;      /* non-NULL: count and calibrate instead of solving (*complete = 0) */
   gen_step_sum saves;    /* the periodic saves of the current stage (its time lines, steps.h) */
+  struct samples_bg *bg; /* a stage's final save still running in the background, or NULL */
 } samples_ctx;
 
 /* out[i] = the sample keys[i] for every i that is cached or in this shard; *complete
@@ -78,5 +79,14 @@ void samples_dry_print(const samples_dry *d, int nthreads);
 
 /* Save the cache to ctx->save_path now (no-op without a path). */
 int samples_save(samples_ctx *ctx);
+
+/* The final save of a mobility stage runs on a thread of its own, overlapping what
+ * follows (the distinct part's plan after the self part; the H2 integrals, the kd stages
+ * after the distinct part), since nothing inserts into the cache until the next
+ * samples_run, which waits for it first.  samples_save_wait joins it (no-op if none
+ * runs): its status (a failed save: the message naming the file), and its time lines
+ * (steps.h: the save itself "in the background", not counted towards the run's sum,
+ * and the wait for it).  Callers wait before they touch ctx->cache or end. */
+int samples_save_wait(samples_ctx *ctx);
 
 #endif

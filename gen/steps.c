@@ -30,7 +30,6 @@ static void print_line(const char *fmt, va_list ap, const char *times_note, doub
   vsnprintf(name, sizeof name, fmt, ap);
   /* milliseconds: the short steps (a small scene's writing) are not all zero */
   fprintf(stderr, "ewdls-gen: time %s%s: wall %.3f s, cpu %.3f s\n", name, times_note, wall, cpu);
-  counted_wall += wall;
 }
 
 void gen_step_end(const gen_step *st, const gen_step_sum *excl, const char *fmt, ...) {
@@ -40,6 +39,7 @@ void gen_step_end(const gen_step *st, const gen_step_sum *excl, const char *fmt,
   va_start(ap, fmt);
   print_line(fmt, ap, "", wall, cpu);
   va_end(ap);
+  counted_wall += wall;
 }
 
 void gen_step_add(const gen_step *st, gen_step_sum *sum) {
@@ -55,6 +55,14 @@ void gen_step_print_sum(const gen_step_sum *sum, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   print_line(fmt, ap, note, sum->wall, sum->cpu);
+  va_end(ap);
+  counted_wall += sum->wall;
+}
+
+void gen_step_print_background(double wall, double cpu, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  print_line(fmt, ap, " (in the background)", wall, cpu);
   va_end(ap);
 }
 

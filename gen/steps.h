@@ -34,6 +34,10 @@ void gen_step_end(const gen_step *st, const gen_step_sum *excl, const char *fmt,
 void gen_step_add(const gen_step *st, gen_step_sum *sum);
 /* Print the line of a summed step, "name (N times)", if it occurred. */
 void gen_step_print_sum(const gen_step_sum *sum, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Print the line of a step that ran on a thread of its own beside the others, "name (in
+ * the background)": wall and that thread's CPU seconds; not counted towards the run (the
+ * steps it overlapped are). */
+void gen_step_print_background(double wall, double cpu, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 /* Print "time total" and "time outside the steps" since gen_steps_start. */
 void gen_steps_total(void);
 

@@ -3,12 +3,14 @@
 # docs/accuracy.md §5 "Where the time goes"): the mobility stages (cache lookup, solve,
 # cache saves), the steps between them (distinct-part plan, H2 integrals, s2_dist), the
 # kd stages, the writing of each group and the commit, then the total and the time no
-# step covered.  Checked on a small scene with every stage (smoke preset: seconds):
+# step covered.  A stage's final cache save runs in the background (gen/samples.h): its
+# own line says so and does not count towards the total; the wait for it does.  Checked on a small scene with every stage (smoke preset: seconds):
 #  - every expected step has exactly one line "ewdls-gen: time STEP: wall W s, cpu C s"
 #    with W, C >= 0 (finite numbers), and stdout stays empty;
-#  - the steps add up: the sum of the printed step walls equals the printed total minus
-#    the printed "outside the steps" to the printed rounding (1 ms per line), and the
-#    outside part is at most 5 % of the total (the steps cover the run);
+#  - the steps add up: the sum of the printed step walls (the background lines left out)
+#    equals the printed total minus the printed "outside the steps" to the printed
+#    rounding (0.5 ms per number), and the outside part is at most 5 % of the total (the
+#    steps cover the run);
 #  - a rerun of the distinct part alone from the full cache solves nothing and still
 #    reports each of its steps.
 # Usage: step_times.sh BIN_DIR SOURCE_DIR
@@ -19,9 +21,9 @@ gen="$bin/ewdls-gen"
 printf 'g1_kd = 1.9:2.3:0.1\ng2 = yes\nh2_kd = 40,50\nh2_qperp = 0,1\nh2_qpar = 1,2\n' >"$tmp/all.scene"
 args=(build --scene "$tmp/all.scene" --accuracy smoke --threads 2 --cache "$tmp/c.h5")
 
-steps=("cache load" "self part: rules" "self part: cache lookup" "self part: solve" "self part: final cache save"
+steps=("cache load" "self part: rules" "self part: cache lookup" "self part: solve" "self part: final cache save (in the background)" "self part: waiting for its final cache save"
        "self part: Delta sums" "distinct part: plan" "distinct part: cache lookup" "distinct part: solve"
-       "distinct part: final cache save" "distinct part: H2 integrals (both orders)" "s2_dist" "g1+moments" "g2"
+       "distinct part: final cache save (in the background)" "distinct part: waiting for its final cache save" "distinct part: H2 integrals (both orders)" "s2_dist" "g1+moments" "g2"
        "write: open, provenance" "write /single_sphere (computed here)" "write /g1, /structure, /moments"
        "write /self, /g2" "write /h2" "write: commit (flush, fsync, read back, rename)" "total")
 check_log() { # LOG STDOUT STEP...: the checks above on one run's stderr
@@ -38,7 +40,8 @@ check_log() { # LOG STDOUT STEP...: the checks above on one run's stderr
        END { exit bad > 0 }' "$log" && ok || ko "malformed time lines: $(grep 'time ' "$log")"
   # sum of the steps = total - outside, to 0.5 ms of rounding per printed number
   awk '/^ewdls-gen: time / { w = $0; sub(/.*: wall /, "", w); sub(/ s.*/, "", w)
-         if ($0 ~ /time total:/) total = w; else if ($0 ~ /outside the steps/) outside = w; else { sum += w; n++ } }
+         if ($0 ~ /time total:/) total = w; else if ($0 ~ /outside the steps/) outside = w
+         else if ($0 !~ /\(in the background\)/) { sum += w; n++ } }
        END { tol = 0.0005 * (n + 2); d = sum - (total - outside); if (d < 0) d = -d
              exit !(n > 0 && d <= tol && outside >= -tol && outside <= 0.05 * total + tol) }' "$log" &&
     ok || ko "steps do not add up: $(grep 'time ' "$log")"
@@ -52,7 +55,7 @@ printf 'single_sphere = no\ng1 = no\nh2_kd = 40,50\nh2_qperp = 0,1\nh2_qpar = 1,
 "$gen" build --scene "$tmp/h2.scene" --accuracy smoke --threads 2 --cache "$tmp/c.h5" --out "$tmp/b.h5" >"$tmp/b.out" \
   2>"$tmp/b.log" && ok || ko "rebuild: $(tail -3 "$tmp/b.log")"
 check_log "$tmp/b.log" "$tmp/b.out" "cache load" "distinct part: plan" "distinct part: cache lookup" "distinct part: solve" \
-  "distinct part: final cache save" "distinct part: H2 integrals (both orders)" "s2_dist" "write: open, provenance" \
+  "distinct part: final cache save (in the background)" "distinct part: waiting for its final cache save" "distinct part: H2 integrals (both orders)" "s2_dist" "write: open, provenance" \
   "write /h2" "write: commit (flush, fsync, read back, rename)" "total"
 grep -q "(0 mobility samples computed" "$tmp/b.log" && ok || ko "rebuild solved samples: $(tail -1 "$tmp/b.log")"
 finish
