@@ -6,6 +6,8 @@
  *  - the rotated axial block against a second method: the same coupling evaluated in the
  *    laboratory frame at every node of a fine grid and projected by the FFT-based
  *    projection (pair_transform.c), entry by entry, with no leak into the other sector;
+ *  - the wall image of a sphere on itself from one meridian (pair_axial_block with z > 0)
+ *    against the laboratory-frame evaluation at every node;
  *  - the two spheres without the wall solved in the laboratory frame with every order m
  *    (PAIR_GEOM_TWO_FREE_LAB, rotated blocks) equal the solve on the line of centres with
  *    m <= 1 (PAIR_GEOM_TWO_FREE) to rounding.
@@ -62,11 +64,12 @@ static double rotation_defect(ewdls_pair_workspace *ws, double a, double b) {
   return worst;
 }
 
-/* The direct block of source (0, 0, z1) on target (rho, 0, z2) in the laboratory frame: the
- * source's mode fields at every node of the target, projected (the laboratory-frame
- * evaluation the solver used before pair_axial.c).  lab[sec] is ns x ns (rows target,
- * columns source); returns the largest coefficient found in the wrong mirror sector. */
-static double lab_block(ewdls_pair_workspace *ws, double z1, double z2, double rho, double *lab[2]) {
+/* The direct block (image = 0) of source (0, 0, z1) on target (rho, 0, z2), or the wall image
+ * of the sphere at (0, 0, z1) on itself (image = 1; z2, rho unused), in the laboratory frame:
+ * the mode fields at every node of the target, projected (the laboratory-frame evaluation the
+ * solver used before pair_axial.c).  lab[sec] is ns x ns (rows target, columns source);
+ * returns the largest coefficient found in the wrong mirror sector. */
+static double lab_block(ewdls_pair_workspace *ws, int image, double z1, double z2, double rho, double *lab[2]) {
   const int L = ws->L, ncoef = 6 * (L + 1) * (L + 1);
   const pair_index *ix = &ws->full;
   double *coef = calloc((size_t)6 * ncoef, sizeof(double)), *cp[6];
@@ -81,10 +84,16 @@ static double lab_block(ewdls_pair_workspace *ws, double z1, double z2, double r
       const int ncol = m == 0 ? 3 : 6;
       for (int q = 0; q < ws->nnode; q++) {
         const double *e = ws->er + 3 * q;
-        const double d[3] = {rho + e[0], e[1], z2 + e[2] - z1};
-        pair_solid_table(d, ws->nmax, T);
         double complex U[3][3];
-        pair_mode_velocity(T, ws->nmax, d, n, m, U);
+        if (image) {
+          const double h = z1 + e[2], d[3] = {e[0], e[1], -h - z1};
+          pair_solid_table(d, ws->nmax, T);
+          pair_mode_image(T, ws->nmax, d, h, n, m, U);
+        } else {
+          const double d[3] = {rho + e[0], e[1], z2 + e[2] - z1};
+          pair_solid_table(d, ws->nmax, T);
+          pair_mode_velocity(T, ws->nmax, d, n, m, U);
+        }
         for (int c = 0; c < ncol; c++) {
           const int t = c % 3;
           double v[3];
@@ -171,7 +180,7 @@ int main(void) {
     double *big[2] = {calloc(4 * n0 * n0, sizeof(double)), calloc(4 * n1 * n1, sizeof(double))};
     for (int c = 0; c < 3; c++) {
       const double z1 = cfg[c][0], z2 = cfg[c][1], rho = cfg[c][2];
-      const double leak = lab_block(ws, z1, z2, rho, lab);
+      const double leak = lab_block(ws, 0, z1, z2, rho, lab);
       /* the axial block of source 1 on target 2, rotated, into zero 2ns x 2ns matrices */
       const double d[3] = {rho, 0.0, z2 - z1}, s = sqrt(d[0] * d[0] + d[2] * d[2]);
       gsl_matrix_view v0 = gsl_matrix_view_array(big[0], 2 * n0, 2 * n0), v1 = gsl_matrix_view_array(big[1], 2 * n1, 2 * n1);
@@ -181,7 +190,7 @@ int main(void) {
       pair_rotation_build(ws, d[2] / s, d[0] / s);
       ws->check_leak = 1;
       ws->leak = 0.0;
-      pair_axial_block(ws, ix, s, ws->axial_K);
+      pair_axial_block(ws, ix, s, 0.0, ws->axial_K);
       pair_axial_add(ws, ix, ws->axial_K, 1, Am, 0, 1);
       ws->check_leak = 0;
       double worst = 0.0, scale = 0.0;
@@ -199,6 +208,29 @@ int main(void) {
                   worst, scale);
       EWDLS_CHECK(leak <= 1e-13 * scale && ws->leak <= 1e-13 * scale, "config %d: no cross-sector coupling (%.3g, %.3g)",
                   c, leak, ws->leak);
+    }
+    /* the wall image of a sphere on itself, evaluated on one meridian (axisymmetric about the
+     * vertical) against every node in the laboratory frame: heights from near contact on */
+    const double zs[3] = {1.05, 1.5, 4.0};
+    for (int c = 0; c < 3; c++) {
+      const double leak = lab_block(ws, 1, zs[c], 0.0, 0.0, lab);
+      ws->check_leak = 1;
+      ws->leak = 0.0;
+      pair_axial_block(ws, ix, 0.0, zs[c], big);
+      ws->check_leak = 0;
+      double worst = 0.0, scale = 0.0;
+      for (int sec = 0; sec < 2; sec++) {
+        const size_t ns = (size_t)ix->ns[sec];
+        for (size_t k = 0; k < ns * ns; k++) {
+          worst = fmax(worst, fabs(big[sec][k] - lab[sec][k]));
+          scale = fmax(scale, fabs(lab[sec][k]));
+        }
+      }
+      /* the same sums as above; the image entries reach O(10) at z = 1.05 */
+      EWDLS_CHECK(worst <= 1e-13 * scale, "z = %g: meridian self-image block vs laboratory frame: %.3g (largest %.3g)",
+                  zs[c], worst, scale);
+      EWDLS_CHECK(leak <= 1e-13 * scale && ws->leak <= 1e-13 * scale, "z = %g: self image, no cross-sector coupling",
+                  zs[c]);
     }
     for (int k = 0; k < 2; k++) {
       free(lab[k]);

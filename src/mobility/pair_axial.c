@@ -11,6 +11,10 @@
  *   F_i(m) = sum_k Re(G_i e^{i m phi_k}) e^{-i m phi_k} = (nph/2) G_i  (m > 0),  nph Re G_i  (m = 0),
  * the ring transforms of pair_transform.c's projection, whose Legendre sums follow unchanged.
  *
+ * The wall image of a sphere on itself has the same symmetry about the vertical through
+ * the sphere (the wall is invariant under rotations about it): its block is computed the
+ * same way, in the laboratory frame, with no rotation.
+ *
  * The Lamb coefficients (X, Y, Z) of a surface velocity are scalar functions on the sphere
  * (r.V, the surface divergence and surface curl of its tangential part), so under a proper
  * rotation R (axial -> laboratory, R e_z = e, e the unit vector of the line of centres)
@@ -72,14 +76,29 @@ double pair_rotation_entry(const ewdls_pair_workspace *ws, int n, int cs, int m_
   return ws->rot[rot_offset(n) + ((size_t)cs * (n + 1) + m_ax) * (n + 1) + m_lab];
 }
 
-void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sigma, double *const K[2]) {
+/* The field point of meridian node i relative to the source (direct: target centre at
+ * (0, 0, sigma)) or to its image (wall image of the sphere at height z on itself:
+ * dbar = xbar - R, xbar = (x, y, -x_z), pair_field.c), and its height. */
+static void meridian_point(const ewdls_pair_workspace *ws, int i, double sigma, double z, double d[3], double *h) {
+  const double st = ws->sth[i], ct = ws->xth[i];
+  if (z > 0.0) {
+    *h = z + ct;
+    d[0] = st, d[1] = 0.0, d[2] = -*h - z;
+  } else {
+    *h = 0.0;
+    d[0] = st, d[1] = 0.0, d[2] = sigma + ct;
+  }
+}
+
+void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sigma, double z, double *const K[2]) {
   const int L = ws->L, nth = ws->nth, nmax = ws->nmax, ntab = ws->ntab, mmax = ix->mmax;
   for (int sec = 0; sec < 2; sec++) memset(K[sec], 0, (size_t)ix->ns[sec] * ix->ns[sec] * sizeof(double));
   /* the solid-harmonic tables at the meridian nodes (theta_i, phi = 0) of the target */
   double complex *tab = ws->tab_d;
   for (int i = 0; i < nth; i++) {
-    const double x[3] = {ws->sth[i], 0.0, sigma + ws->xth[i]};
-    pair_solid_table(x, nmax, tab + (size_t)i * ntab);
+    double d[3], h;
+    meridian_point(ws, i, sigma, z, d, &h);
+    pair_solid_table(d, nmax, tab + (size_t)i * ntab);
   }
   /* G[(t*3 + comp)*nth + i]: type t = X, Y, Z column field, spherical component comp = r, theta, phi */
   double complex G[9 * 192]; /* nth <= 4 L + 16 <= 176 (pair_workspace_alloc_grid) */
@@ -91,9 +110,13 @@ void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sig
       const double s = ws->snm[n * (n + 1) / 2 + m];
       for (int i = 0; i < nth; i++) {
         const double st = ws->sth[i], ct = ws->xth[i];
-        const double x[3] = {st, 0.0, sigma + ct};
+        double d[3], h;
+        meridian_point(ws, i, sigma, z, d, &h);
         double complex U[3][3];
-        pair_mode_velocity(tab + (size_t)i * ntab, nmax, x, n, m, U);
+        if (z > 0.0)
+          pair_mode_image(tab + (size_t)i * ntab, nmax, d, h, n, m, U);
+        else
+          pair_mode_velocity(tab + (size_t)i * ntab, nmax, d, n, m, U);
         for (int t = 0; t < 3; t++) {
           double complex v[3];
           for (int k = 0; k < 3; k++)

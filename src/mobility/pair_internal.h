@@ -200,10 +200,11 @@ size_t pair_rotation_size(int L);
 void pair_rotation_build(ewdls_pair_workspace *ws, double cb, double sb);
 /* W^n[cs][m_ax][m_lab] (cs = 0 cos, 1 sin harmonics; 0 <= m <= n, m >= cs). */
 double pair_rotation_entry(const ewdls_pair_workspace *ws, int n, int cs, int m_ax, int m_lab);
-/* The direct block in the axial frame (source at 0, target centre at (0, 0, sigma), |sigma| >= 2):
+/* z <= 0: the direct block in the axial frame (source at 0, target centre at (0, 0, sigma),
+ * |sigma| >= 2); z > 0: the wall image of the sphere at height z on itself (sigma unused).
  * K[sec] (ns x ns, row-major, rows the target's projections, columns the source's unknowns,
  * zero between different m) for the unknowns of ix. */
-void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sigma, double *const K[2]);
+void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sigma, double z, double *const K[2]);
 /* Add K (rotate = 1: W^T K W with ws->rot, the full index; 0: K itself) to the sector
  * matrices Am as the block of source sphere src, target sphere tgt. */
 void pair_axial_add(ewdls_pair_workspace *ws, const pair_index *ix, double *const K[2], int rotate,

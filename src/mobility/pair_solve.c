@@ -356,19 +356,15 @@ void pair_hcache_free(pair_hcache *c) {
 
 /* Self-image block of a sphere at height z: sector s occupies ns[s]^2 doubles
  * (row-major), sector 1 after sector 0. */
-static const double *self_image_block(ewdls_pair_workspace *ws, double z, double *coefbuf) {
+static double *self_image_block(ewdls_pair_workspace *ws, double z) {
   pair_hcache *c = &ws->self_img;
   double *b = ws->check_leak ? NULL : pair_hcache_find(c, z);
   if (b) return b;
   b = ws->check_leak ? ws->self_scratch : pair_hcache_slot(c, z);
   if (!b) return NULL;
-  const pair_index *ix = &ws->full;
-  const size_t n0 = (size_t)ix->ns[0], n1 = (size_t)ix->ns[1];
-  memset(b, 0, (n0 * n0 + n1 * n1) * sizeof(double));
-  gsl_matrix_view v0 = gsl_matrix_view_array(b, n0, n0), v1 = gsl_matrix_view_array(b + n0 * n0, n1, n1);
-  gsl_matrix *Am[2] = {&v0.matrix, &v1.matrix};
-  const double R[3] = {0.0, 0.0, z};
-  add_image_block(ws, ix, Am, R, R, 0, 0, coefbuf);
+  const size_t n0 = (size_t)ws->full.ns[0];
+  double *const K[2] = {b, b + n0 * n0};
+  pair_axial_block(ws, &ws->full, 0.0, z, K); /* axisymmetric about the vertical: pair_axial.c */
   return b;
 }
 
@@ -400,27 +396,28 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
       return ewdls_status_set(EWDLS_EINVAL, "pair solve: a rotated direct block needs every order m");
     if (rotate) pair_rotation_build(ws, d[2] / sdist, d[0] / sdist);
     for (int src = 0; src < 2; src++) {
-      pair_axial_block(ws, ix, src == 0 ? sdist : -sdist, ws->axial_K);
+      pair_axial_block(ws, ix, src == 0 ? sdist : -sdist, 0.0, ws->axial_K);
       pair_axial_add(ws, ix, ws->axial_K, rotate, Am, src, 1 - src);
     }
   }
   if (wall)
     for (int src = 0; src < nsph; src++)
       for (int tgt = 0; tgt < nsph; tgt++) {
-        if (src != tgt || ix != &ws->full) {
+        if (src != tgt) {
           add_image_block(ws, ix, Am, R[src], R[tgt], src, tgt, coefbuf);
           continue;
         }
-        /* the wall image of a sphere on itself: per height (self_image_block) */
-        const double *b = self_image_block(ws, R[src][2], coefbuf);
-        if (!b) return ewdls_status_set(EWDLS_ENOMEM, "pair solve: out of memory (height cache)");
-        for (int sec = 0; sec < 2; sec++) {
-          const size_t ns = (size_t)ix->ns[sec], o = (size_t)tgt * ns;
-          gsl_matrix *A = Am[sec];
-          for (size_t i = 0; i < ns; i++)
-            for (size_t j = 0; j < ns; j++) A->data[(o + i) * A->tda + o + j] += b[i * ns + j];
-          b += ns * ns;
+        /* the wall image of a sphere on itself: axisymmetric about the vertical through it
+         * (pair_axial.c), per height (self_image_block) with every order m */
+        if (ix != &ws->full) {
+          pair_axial_block(ws, ix, 0.0, R[src][2], ws->axial_K);
+          pair_axial_add(ws, ix, ws->axial_K, 0, Am, src, tgt);
+          continue;
         }
+        double *b = self_image_block(ws, R[src][2]);
+        if (!b) return ewdls_status_set(EWDLS_ENOMEM, "pair solve: out of memory (height cache)");
+        double *const K[2] = {b, b + (size_t)ix->ns[0] * ix->ns[0]};
+        pair_axial_add(ws, ix, K, 0, Am, src, tgt);
       }
   /* right-hand sides: rigid motions projected on each sphere */
   {

@@ -3,13 +3,15 @@
  * Build and run (never part of ctest):
  *   cmake --build build --target bench_pair && build/bench/bench_pair [Lref]
  *
- * For L = 4, 6, 8, 10, 12, 16: wall-clock time per configuration (one core, after
- * planning; lubrication corrections included, i.e. four multipole solves) and the
+ * For L = 4, 6, 8, 10, 12, 16: CPU time per configuration (process CPU time of this
+ * one-threaded program with one BLAS thread: on a shared machine it is not inflated by
+ * waiting, as wall-clock time is; after planning; lubrication corrections included) and the
  * largest absolute deviation of the 15 printed mobility components (units mu0)
  * from the reference order Lref (default 24), with and without the lubrication
  * correction, at a near-contact (z1 = z2 = 1.01, rho = 2.01), a mid-range
  * (z1 = 1.5, z2 = 2.5, rho = 3) and a far (z1 = 4, z2 = 6, rho = 8) configuration.
  */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,7 +24,7 @@ extern void openblas_set_num_threads(int) __attribute__((weak));
 
 static double now(void) {
   struct timespec t;
-  timespec_get(&t, TIME_UTC);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -55,7 +57,7 @@ int main(int argc, char **argv) {
     }
   ewdls_pair_workspace_free(w);
   printf("reference order L = %d; errors: max |mu - mu_ref| over the 15 components (units mu0)\n", Lref);
-  printf("%3s %10s | %-24s | %-24s | %-24s\n", "L", "ms/config", name[0], name[1], name[2]);
+  printf("%3s %10s | %-24s | %-24s | %-24s\n", "L", "cpu ms", name[0], name[1], name[2]);
   printf("%3s %10s | %11s %12s | %11s %12s | %11s %12s\n", "", "", "corrected", "uncorrected", "corrected",
          "uncorrected", "corrected", "uncorrected");
   const int Ls[] = {4, 6, 8, 10, 12, 16};
@@ -63,7 +65,7 @@ int main(int argc, char **argv) {
     ewdls_pair_workspace *ws = NULL;
     if (ewdls_pair_workspace_alloc(Ls[il], &ws)) return 1;
     double err[2][3], t_total = 0.0;
-    int nrep = Ls[il] <= 10 ? 5 : 2;
+    int nrep = Ls[il] <= 10 ? 20 : 3;
     for (int lub = 0; lub < 2; lub++)
       for (int c = 0; c < 3; c++) {
         ewdls_pair_options o = {lub, 1};
