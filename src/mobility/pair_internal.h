@@ -110,8 +110,6 @@ struct ewdls_pair_workspace {
   gsl_matrix *A[2];
   gsl_matrix *B[2];
   gsl_permutation *perm[2];
-  int *ipiv;                 /* LAPACK's pivots and the right-hand sides column-major (dense_solve) */
-  double *bcol;
   double *coefbuf;           /* PAIR_BATCH projected columns */
   /* The direct blocks (pair_axial.c): the rotation W^n of the current configuration, one
    * block in the axial frame per sector and the scratch of its rotation. */

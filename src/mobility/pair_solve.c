@@ -64,8 +64,6 @@ void ewdls_pair_workspace_free(ewdls_pair_workspace *ws) {
   free(ws->axial_K[0]);
   free(ws->axial_K[1]);
   free(ws->axial_tmp);
-  free(ws->ipiv);
-  free(ws->bcol);
   free(ws->self_scratch);
   pair_hcache_free(&ws->self_img);
   pair_hcache_free(&ws->wall_corr);
@@ -134,9 +132,7 @@ static int workspace_create(int L, int nth, const ewdls_twosphere_workspace *tw,
   ws->rot = ok ? malloc(pair_rotation_size(L) * sizeof(double)) : NULL;
   ws->axial_tmp = ok ? malloc((n0 > n1 ? n0 * n0 : n1 * n1) * sizeof(double)) : NULL;
   ws->self_scratch = ok ? malloc((n0 * n0 + n1 * n1) * sizeof(double)) : NULL;
-  ws->ipiv = ok ? malloc(2 * (n0 > n1 ? n0 : n1) * sizeof(int)) : NULL;
-  ws->bcol = ok ? malloc(2 * (n0 > n1 ? n0 : n1) * 6 * sizeof(double)) : NULL;
-  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch && ws->ipiv && ws->bcol;
+  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch;
   pair_hcache_init(&ws->self_img, n0 * n0 + n1 * n1, PAIR_HCACHE_BYTES);
   pair_hcache_init(&ws->wall_corr, 36, PAIR_HCACHE_BYTES);
   pair_hcache_init(&ws->wall_corr_low, 36, PAIR_HCACHE_BYTES);
@@ -459,33 +455,14 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
   return EWDLS_SUCCESS;
 }
 
-/* LAPACK's LU, dgetrf/dgetrs (OpenBLAS's, blocked and tuned, when the program links it;
- * docs/hydrodynamics.md "Convergence and cost").  Weak: programs and builds with GSL's
- * reference CBLAS alone (ewdls-query, the sanitizer build) keep GSL's LU below. */
-extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info)
-    __attribute__((weak));
-extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
-                    const int *ipiv, double *b, const int *ldb, int *info) __attribute__((weak));
-
 /* B := A^{-1} B (A square, contiguous row-major; B n x nrhs with its tda), A overwritten;
- * L the system's order (messages). */
+ * L the system's order (messages).  GSL's LU on the CBLAS (OpenBLAS when linked).  LAPACK's
+ * blocked dgetrf/dgetrs (OpenBLAS) was tried: 0.15 ms less per 248-row sector, but on the
+ * row-major A it factors A^T, and the rounding noise of the far samples' order steps grew by
+ * half (mean |step| of mu11_xx at z1 = 201: 1.06e-15 against 0.69e-15), which the far
+ * weights (~ s^3) of the self part turned into 2.2x larger stored estimates at gap 200
+ * (docs/hydrodynamics.md "Convergence and cost"). */
 static int dense_solve(ewdls_pair_workspace *ws, gsl_matrix *A, gsl_matrix *B, int sec, int L) {
-  if (dgetrf_ && dgetrs_) {
-    /* the row-major A is the column-major A^T: factor A^T = P L U, solve (A^T)^T X = B */
-    const int n = (int)A->size1, nrhs = (int)B->size2, lda = (int)A->tda;
-    int info = 0;
-    dgetrf_(&n, &n, A->data, &lda, ws->ipiv, &info);
-    if (info > 0) return ewdls_status_set(EWDLS_EFAILED, "pair solve: singular multipole system (L = %d)", L);
-    if (info < 0) return ewdls_status_set(EWDLS_EFAILED, "pair solve: LU decomposition failed (argument %d)", -info);
-    double *b = ws->bcol; /* B column-major */
-    for (int r = 0; r < n; r++)
-      for (int c = 0; c < nrhs; c++) b[(size_t)c * n + r] = B->data[(size_t)r * B->tda + c];
-    dgetrs_("T", &n, &nrhs, A->data, &lda, ws->ipiv, b, &n, &info);
-    if (info) return ewdls_status_set(EWDLS_EFAILED, "pair solve: triangular solve failed (L = %d)", L);
-    for (int r = 0; r < n; r++)
-      for (int c = 0; c < nrhs; c++) B->data[(size_t)r * B->tda + c] = b[(size_t)c * n + r];
-    return EWDLS_SUCCESS;
-  }
   gsl_permutation pv = {A->size1, ws->perm[sec]->data};
   int signum;
   gsl_permutation_init(&pv);
