@@ -46,12 +46,14 @@ done
 out=$("${mpi[@]}" "$gen" mobility --z1 2 2>"$tmp/err"); rc=$?
 [ "$rc" -ne 0 ] && [ -z "$out" ] && grep -q "only 'build'" "$tmp/err" && ok || ko "mobility on 2 ranks: rc=$rc"
 
-# Kill the worker rank (rank 1) half a second into the pair solves, before the first
-# periodic checkpoint (2 s, samples.c): the job ends (non-zero), and rank 0 saves
-# what it has on mpirun's SIGTERM; every sample there is the serial one.
+# Kill the worker rank (rank 1) half a second after the first progress line of the pair
+# solves (the first chunk is done; the "time" lines of gen/steps.h come before any
+# solve, so they are not the sign), before the first periodic checkpoint (2 s,
+# samples.c): the job ends (non-zero), and rank 0 saves what it has on mpirun's SIGTERM;
+# every sample there is the serial one.
 "${mpi[@]}" "$gen" "${args[@]}" --cache "$tmp/killed.h5" 2>"$tmp/killed.log" &
 job=$!
-for _ in $(seq 1 600); do grep -q "self part" "$tmp/killed.log" && break; sleep 0.05; done
+for _ in $(seq 1 600); do grep -q "ewdls-gen: self part [0-9]" "$tmp/killed.log" && break; sleep 0.05; done
 sleep 0.5
 w=""
 for p in $(pgrep -P "$job" -x ewdls-gen) $(pgrep -x ewdls-gen); do
