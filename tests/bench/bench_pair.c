@@ -10,6 +10,9 @@
  * from the reference order Lref (default 24), with and without the lubrication
  * correction, at a near-contact (z1 = z2 = 1.01, rho = 2.01), a mid-range
  * (z1 = 1.5, z2 = 2.5, rho = 3) and a far (z1 = 4, z2 = 6, rho = 8) configuration.
+ * Last column: CPU time per call when every call meets a new height z2 (the generator's
+ * self part), so the per-height blocks (self image, sphere-wall correction) are computed
+ * each time: 40 calls at z1 = 2, z2 = 1.05 + 0.013 k, rho = 2.5 + 0.01 k.
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
@@ -57,9 +60,9 @@ int main(int argc, char **argv) {
     }
   ewdls_pair_workspace_free(w);
   printf("reference order L = %d; errors: max |mu - mu_ref| over the 15 components (units mu0)\n", Lref);
-  printf("%3s %10s | %-24s | %-24s | %-24s\n", "L", "cpu ms", name[0], name[1], name[2]);
-  printf("%3s %10s | %11s %12s | %11s %12s | %11s %12s\n", "", "", "corrected", "uncorrected", "corrected",
-         "uncorrected", "corrected", "uncorrected");
+  printf("%3s %10s | %-24s | %-24s | %-24s | %s\n", "L", "cpu ms", name[0], name[1], name[2], "new heights");
+  printf("%3s %10s | %11s %12s | %11s %12s | %11s %12s | %s\n", "", "", "corrected", "uncorrected", "corrected",
+         "uncorrected", "corrected", "uncorrected", "cpu ms");
   const int Ls[] = {4, 6, 8, 10, 12, 16};
   for (size_t il = 0; il < sizeof Ls / sizeof *Ls; il++) {
     ewdls_pair_workspace *ws = NULL;
@@ -79,8 +82,14 @@ int main(int argc, char **argv) {
         err[lub][c] = 0.0;
         for (int k = 0; k < 15; k++) err[lub][c] = fmax(err[lub][c], fabs(v[k] - ref[lub][c][k]));
       }
-    printf("%3d %10.1f | %11.1e %12.1e | %11.1e %12.1e | %11.1e %12.1e\n", Ls[il], 1e3 * t_total / 3, err[1][0],
-           err[0][0], err[1][1], err[0][1], err[1][2], err[0][2]);
+    double t_new = now();
+    for (int k = 0; k < 40; k++) {
+      ewdls_pair_result r;
+      if (ewdls_pair_mobility(ws, 2.0, 1.05 + 0.013 * k, 2.5 + 0.01 * k, NULL, &r)) return 1;
+    }
+    t_new = (now() - t_new) / 40;
+    printf("%3d %10.1f | %11.1e %12.1e | %11.1e %12.1e | %11.1e %12.1e | %6.1f\n", Ls[il], 1e3 * t_total / 3, err[1][0],
+           err[0][0], err[1][1], err[0][1], err[1][2], err[0][2], 1e3 * t_new);
     fflush(stdout);
     ewdls_pair_workspace_free(ws);
   }
