@@ -111,6 +111,7 @@ struct ewdls_pair_workspace {
   gsl_matrix *B[2];
   gsl_permutation *perm[2];
   double *coefbuf;           /* PAIR_BATCH projected columns */
+  double *rhs;               /* the six rigid motions projected (pair_solve.c rhs_project) */
   /* The direct blocks (pair_axial.c): the rotation W^n of the current configuration, one
    * block in the axial frame per sector and the scratch of its rotation. */
   double *rot;

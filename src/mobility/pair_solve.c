@@ -64,6 +64,7 @@ void ewdls_pair_workspace_free(ewdls_pair_workspace *ws) {
   free(ws->axial_K[0]);
   free(ws->axial_K[1]);
   free(ws->axial_tmp);
+  free(ws->rhs);
   free(ws->self_scratch);
   pair_hcache_free(&ws->self_img);
   pair_hcache_free(&ws->wall_corr);
@@ -85,6 +86,32 @@ void ewdls_pair_workspace_free(ewdls_pair_workspace *ws) {
  * friction changes by < 2% of the truncation error between nth = L + 4 and L + 10
  * (docs/hydrodynamics.md). */
 static int default_nth(int L) { return L + 4; }
+
+/* The six rigid motions U = e_g, Omega = e_{g-3} (x r^) on the unit sphere, projected
+ * (pair_project, every m): the right-hand sides of every solve, the same for every
+ * configuration and index (a projection of order m does not depend on mmax). */
+static void rhs_project(ewdls_pair_workspace *ws) {
+  const int ncoef = 6 * (ws->L + 1) * (ws->L + 1);
+  double *cp[6];
+  for (int g = 0; g < 6; g++) cp[g] = ws->rhs + (size_t)g * ncoef;
+  for (int q = 0; q < ws->nnode; q++) {
+    const double *e = ws->er + 3 * q;
+    for (int g = 0; g < 6; g++) {
+      double v[3] = {0, 0, 0};
+      if (g < 3) {
+        v[g] = 1.0;
+      } else {
+        double om[3] = {0, 0, 0};
+        om[g - 3] = 1.0;
+        v[0] = om[1] * e[2] - om[2] * e[1];
+        v[1] = om[2] * e[0] - om[0] * e[2];
+        v[2] = om[0] * e[1] - om[1] * e[0];
+      }
+      pair_put_node(ws, g, q, v);
+    }
+  }
+  pair_project(ws, 6, ws->L, cp, NULL);
+}
 
 /* The constructor behind all others: *out = NULL on failure, status and message set. */
 static int workspace_create(int L, int nth, const ewdls_twosphere_workspace *tw, int with_exact,
@@ -132,7 +159,8 @@ static int workspace_create(int L, int nth, const ewdls_twosphere_workspace *tw,
   ws->rot = ok ? malloc(pair_rotation_size(L) * sizeof(double)) : NULL;
   ws->axial_tmp = ok ? malloc((n0 > n1 ? n0 * n0 : n1 * n1) * sizeof(double)) : NULL;
   ws->self_scratch = ok ? malloc((n0 * n0 + n1 * n1) * sizeof(double)) : NULL;
-  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch;
+  ws->rhs = ok ? malloc((size_t)6 * 6 * (L + 1) * (L + 1) * sizeof(double)) : NULL;
+  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch && ws->rhs;
   pair_hcache_init(&ws->self_img, n0 * n0 + n1 * n1, PAIR_HCACHE_BYTES);
   pair_hcache_init(&ws->wall_corr, 36, PAIR_HCACHE_BYTES);
   pair_hcache_init(&ws->wall_corr_low, 36, PAIR_HCACHE_BYTES);
@@ -140,6 +168,7 @@ static int workspace_create(int L, int nth, const ewdls_twosphere_workspace *tw,
     ewdls_pair_workspace_free(ws);
     return ewdls_status_set(EWDLS_ENOMEM, "pair workspace: out of memory (L = %d)", L);
   }
+  rhs_project(ws);
   *out = ws;
   return EWDLS_SUCCESS;
 }
@@ -415,27 +444,10 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
         double *const K[2] = {b, b + (size_t)ix->ns[0] * ix->ns[0]};
         pair_axial_add(ws, ix, K, 0, Am, src, tgt);
       }
-  /* right-hand sides: rigid motions projected on each sphere */
+  /* right-hand sides: rigid motions projected on each sphere (ws->rhs, once per workspace) */
   {
-    double *cp[PAIR_BATCH];
-    for (int c = 0; c < PAIR_BATCH; c++) cp[c] = coefbuf + (size_t)c * ncoef;
-    for (int q = 0; q < ws->nnode; q++) {
-      const double *e = ws->er + 3 * q;
-      for (int g = 0; g < 6; g++) {
-        double v[3] = {0, 0, 0};
-        if (g < 3) {
-          v[g] = 1.0;
-        } else {
-          double om[3] = {0, 0, 0};
-          om[g - 3] = 1.0;
-          v[0] = om[1] * e[2] - om[2] * e[1];
-          v[1] = om[2] * e[0] - om[0] * e[2];
-          v[2] = om[0] * e[1] - om[1] * e[0];
-        }
-        pair_put_node(ws, g, q, v);
-      }
-    }
-    pair_project(ws, 6, mmax, cp, NULL);
+    const double *cp[6];
+    for (int g = 0; g < 6; g++) cp[g] = ws->rhs + (size_t)g * ncoef;
     for (int sec = 0; sec < 2; sec++) {
       const int ns = ix->ns[sec];
       gsl_matrix *B = &Bv[sec].matrix;
