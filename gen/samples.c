@@ -327,7 +327,9 @@ int samples_run(samples_ctx *ctx, const char *stage, size_t n, const ewdls_cache
   if (ctx->dry) {
     const int nth = sv.nthreads;
     sv.nthreads = 1; /* calibrate one thread */
+    gen_step_begin(&st);
     status = dry_run(ctx, stage, keys, todo, ntodo, n, &sv);
+    gen_step_end(&st, NULL, "%s: dry-run calibration", stage);
     sv.nthreads = nth;
     samples_solver_free(&sv);
     free(todo);
