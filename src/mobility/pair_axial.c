@@ -189,7 +189,8 @@ void pair_axial_add(ewdls_pair_workspace *ws, const pair_index *ix, double *cons
       continue;
     }
     /* T = K_ax W: row (t2, n2, m) of K_ax couples to the columns (t, n, m) only, so
-     * T[(t2, n2, m)][(t, n, nu)] = K_ax[(t2, n2, m)][(t, n, m)] W^n[m][nu]. */
+     * T[(t2, n2, m)][(t, n, nu)] = K_ax[(t2, n2, m)][(t, n, m)] W^n[m][nu].  In a sector the
+     * unknowns (t, n, m = cs..n) are consecutive (index_init), as are the W^n[cs][m][.]. */
     double *T = ws->axial_tmp;
     memset(T, 0, ns * ns * sizeof(double));
     for (int t2 = 0; t2 < 3; t2++)
@@ -197,29 +198,35 @@ void pair_axial_add(ewdls_pair_workspace *ws, const pair_index *ix, double *cons
         for (int m = t2 == PAIR_Z ? 1 - sec : sec; m <= n2; m++) {
           const int row = pair_index_get(ix, sec, t2, n2, m);
           if (row < 0) continue;
+          const double *Kr = Ks + (size_t)row * ns;
+          double *Tr = T + (size_t)row * ns;
           for (int t = 0; t < 3; t++) {
             const int cs = t == PAIR_Z ? 1 - sec : sec;
             for (int n = m > 1 ? m : 1; n <= L; n++) {
               const int cax = pair_index_get(ix, sec, t, n, m);
               if (cax < 0) continue;
-              const double k = Ks[(size_t)row * ns + cax];
-              for (int nu = cs; nu <= n; nu++)
-                T[(size_t)row * ns + pair_index_get(ix, sec, t, n, nu)] = k * pair_rotation_entry(ws, n, cs, m, nu);
+              const double k = Kr[cax];
+              const double *w = ws->rot + rot_offset(n) + ((size_t)cs * (n + 1) + m) * (n + 1);
+              double *o = Tr + (cax - (m - cs)); /* column (t, n, nu = cs) */
+              for (int nu = cs; nu <= n; nu++) o[nu - cs] = k * w[nu];
             }
           }
         }
     /* K_lab[(t2, n2, mu)][c] = sum_m W^{n2}[m][mu] T[(t2, n2, m)][c] */
     for (int t2 = 0; t2 < 3; t2++) {
       const int cs2 = t2 == PAIR_Z ? 1 - sec : sec;
-      for (int n2 = 1; n2 <= L; n2++)
+      for (int n2 = 1; n2 <= L; n2++) {
+        const int r0 = pair_index_get(ix, sec, t2, n2, cs2); /* rows (t2, n2, cs2..n2) */
+        const double *w = ws->rot + rot_offset(n2) + (size_t)cs2 * (n2 + 1) * (n2 + 1);
         for (int mu = cs2; mu <= n2; mu++) {
-          double *out = base + (size_t)pair_index_get(ix, sec, t2, n2, mu) * A->tda;
+          double *out = base + (size_t)(r0 + mu - cs2) * A->tda;
           for (int m = cs2; m <= n2; m++) {
-            const double wv = pair_rotation_entry(ws, n2, cs2, m, mu);
-            const double *Tr = T + (size_t)pair_index_get(ix, sec, t2, n2, m) * ns;
+            const double wv = w[m * (n2 + 1) + mu];
+            const double *Tr = T + (size_t)(r0 + m - cs2) * ns;
             for (size_t c = 0; c < ns; c++) out[c] += wv * Tr[c];
           }
         }
+      }
     }
   }
 }
