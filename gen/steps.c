@@ -25,7 +25,9 @@ void gen_steps_start(void) {
   counted_wall = 0.0;
 }
 
-static void print_line(const char *fmt, va_list ap, const char *times_note, double wall, double cpu) {
+/* fmt is the callers' printf format (their attribute checks it at every call site) */
+__attribute__((format(printf, 1, 0))) static void print_line(const char *fmt, va_list ap, const char *times_note,
+                                                            double wall, double cpu) {
   char name[256];
   vsnprintf(name, sizeof name, fmt, ap);
   /* milliseconds: the short steps (a small scene's writing) are not all zero */

@@ -51,7 +51,8 @@
 #define EWDLS_PAIR_ORDER_MAX 40
 /* Default order of the CLI (docs/hydrodynamics.md, with lubrication): max error of the
  * mobility components ~5e-12 at mid-range (1.5, 2.5, 3), ~2e-4 at (1.01, 1.01, 2.01);
- * L = 6 already gives 7e-7 at mid-range in ~5 ms, L = 8 2e-8 in ~20 ms. */
+ * L = 6 already gives 7e-7 at mid-range in ~2 ms, L = 8 2e-8 in ~6 ms (CPU time of one call,
+ * build/bench/bench_pair, docs/hydrodynamics.md "Convergence and cost"). */
 #define EWDLS_PAIR_ORDER_DEFAULT 12
 
 /* Identity of the solver's hydrodynamics for the generator's mobility-sample cache

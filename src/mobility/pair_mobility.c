@@ -135,10 +135,11 @@ int pair_friction_corrected(ewdls_pair_workspace *ws, double z1, double z2, doub
   double ex[12][12];
   const double r[3] = {rho, 0.0, z2 - z1};
   if ((s = twosphere_exact(ws->tw, r, ex))) return s;
-  /* With the wall, ml is the free pair in the same lab frame and surface grid as the
-   * wall solve (pair_friction_wall_and_free): the projection of the neighbour's field
-   * aliases (at s = 2.1, L = 8, nth = L + 4 the raw friction moves by 7e-3 between
-   * grids), and only a like-for-like subtraction cancels it. */
+  /* With the wall, ml is the free pair built from the same sphere-sphere blocks as the
+   * wall solve (pair_friction_wall_and_free: both from the axial evaluation of
+   * pair_axial.c): the quadrature error of the neighbour's field (at s = 2.1, L = 8 the raw
+   * friction moved by 7e-3 between laboratory-frame grids) cancels only in a like-for-like
+   * subtraction (docs/derivations/pair.md §9). */
   if (!wall) memcpy(ml, zeta, sizeof ml);
   for (int i = 0; i < 12; i++)
     for (int j = 0; j < 12; j++) zeta[i][j] += ex[i][j] - ml[i][j];
