@@ -3,7 +3,8 @@
 # job of 2 ranks computes (1 and 2 OpenMP threads per rank) are bitwise those of the
 # serial program; a job whose worker rank is killed ends with only correct samples in
 # the cache, and a rerun on that cache completes it, bitwise.  The work: shard 0/3 of
-# the self-part samples of the smoke preset (272 pair solves, seconds): a shard run
+# the self-part samples of the draft preset (1750 pair solves, 10 s on one thread; the
+# smoke preset's 200, 0.3 s with solver v4, could end before the kill below): a shard run
 # stops after the pair stages, so it compares exactly what MPI distributes (the
 # database's reductions run on rank 0 from samples stored by index, as in the serial
 # program).  Skips (77) when ewdls-gen is built without MPI or mpirun is missing.
@@ -21,7 +22,7 @@ fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpi=(mpirun --oversubscribe -n 2)
 printf 'single_sphere = no\ng1 = no\ng2 = yes\n' >"$tmp/self.scene"
-args=(build --scene "$tmp/self.scene" --accuracy smoke --shard 0/3)
+args=(build --scene "$tmp/self.scene" --accuracy draft --shard 0/3)
 
 same() { # same FILE_A FILE_B DATASET: bitwise equal data
   h5dump -d "$3" -b LE -o "$tmp/x.bin" "$1" >/dev/null 2>&1 && h5dump -d "$3" -b LE -o "$tmp/y.bin" "$2" >/dev/null 2>&1 &&

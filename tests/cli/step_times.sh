@@ -9,8 +9,9 @@
 #    with W, C >= 0 (finite numbers), and stdout stays empty;
 #  - the steps add up: the sum of the printed step walls (the background lines left out)
 #    equals the printed total minus the printed "outside the steps" to the printed
-#    rounding (0.5 ms per number), and the outside part is at most 5 % of the total (the
-#    steps cover the run);
+#    rounding (0.5 ms per number), and the outside part is not negative (how small it
+#    is, is a timing: on a loaded machine a 0.06 s run's start and end exceeded 5 % of it,
+#    so that belongs to the step report's users, not to a test);
 #  - a rerun of the distinct part alone from the full cache solves nothing and still
 #    reports each of its steps.
 # Usage: step_times.sh BIN_DIR SOURCE_DIR
@@ -43,7 +44,7 @@ check_log() { # LOG STDOUT STEP...: the checks above on one run's stderr
          if ($0 ~ /time total:/) total = w; else if ($0 ~ /outside the steps/) outside = w
          else if ($0 !~ /\(in the background\)/) { sum += w; n++ } }
        END { tol = 0.0005 * (n + 2); d = sum - (total - outside); if (d < 0) d = -d
-             exit !(n > 0 && d <= tol && outside >= -tol && outside <= 0.05 * total + tol) }' "$log" &&
+             exit !(n > 0 && d <= tol && outside >= -tol) }' "$log" &&
     ok || ko "steps do not add up: $(grep 'time ' "$log")"
 }
 "$gen" "${args[@]}" --out "$tmp/a.h5" >"$tmp/a.out" 2>"$tmp/a.log" && ok || ko "build: $(tail -3 "$tmp/a.log")"
