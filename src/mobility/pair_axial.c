@@ -117,10 +117,10 @@ void pair_axial_block(ewdls_pair_workspace *ws, const pair_index *ix, double sig
           pair_mode_image(tab + (size_t)i * ntab, nmax, d, h, n, m, U);
         else
           pair_mode_velocity(tab + (size_t)i * ntab, nmax, d, n, m, U);
+        double complex c[3][3];
+        pair_mode_columns((const double complex(*)[3])U, s, w, c);
         for (int t = 0; t < 3; t++) {
-          double complex v[3];
-          for (int k = 0; k < 3; k++)
-            v[k] = t == PAIR_Z ? s * w[4] * U[2][k] : s * (w[2 * t] * U[0][k] + w[2 * t + 1] * U[1][k]);
+          const double complex *v = c[t];
           G[(t * 3 + 0) * nth + i] = st * v[0] + ct * v[2];
           G[(t * 3 + 1) * nth + i] = ct * v[0] - st * v[2];
           G[(t * 3 + 2) * nth + i] = v[1];

@@ -164,6 +164,20 @@ void pair_mode_image(const double complex *T, int nmax, const double dbar[3], do
  * coefficient of Z (docs/derivations/pair.md §3, a = eta = 1). */
 void pair_lamb_weights(int n, double *pX, double *fX, double *pY, double *fY, double *cZ);
 
+/* The real columns X, Y, Z (unknowns of type t) of one harmonic (n, m) at one point, from the
+ * complex fields U of its pressure, potential and rotlet modes (pair_mode_velocity or
+ * pair_mode_image): v[t] = s (w_{2t} U_0 + w_{2t+1} U_1) for t = X, Y, v[Z] = s w_4 U_2, with w
+ * the Lamb weights of degree n (pair_lamb_weights) and s = pair_real_scale(n, m); the cos
+ * column is Re v, the sin column Im v (docs/derivations/pair.md §2-3). */
+static inline void pair_mode_columns(const double complex U[3][3], double s, const double w[5],
+                                     double complex v[3][3]) {
+  for (int k = 0; k < 3; k++) {
+    v[PAIR_X][k] = s * (w[0] * U[0][k] + w[1] * U[1][k]);
+    v[PAIR_Y][k] = s * (w[2] * U[0][k] + w[3] * U[1][k]);
+    v[PAIR_Z][k] = s * w[4] * U[2][k];
+  }
+}
+
 /* ---- pair_transform.c ---- */
 int pair_grid_init(ewdls_pair_workspace *ws, int nth);
 void pair_grid_free(ewdls_pair_workspace *ws);

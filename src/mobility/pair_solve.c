@@ -211,26 +211,12 @@ void ewdls_pair_options_default(ewdls_pair_options *opts) {
  * node q: column X, Y, Z of the real part, then of the imaginary part. */
 static void put_mode(ewdls_pair_workspace *ws, int q, double complex U[3][3], double s, const double w[5],
                      int ncol) {
-  double complex vX[3], vY[3], vZ[3];
-  for (int k = 0; k < 3; k++) {
-    vX[k] = s * (w[0] * U[0][k] + w[1] * U[1][k]);
-    vY[k] = s * (w[2] * U[0][k] + w[3] * U[1][k]);
-    vZ[k] = s * w[4] * U[2][k];
-  }
-  double v[3];
-  for (int k = 0; k < 3; k++) v[k] = creal(vX[k]);
-  pair_put_node(ws, 0, q, v);
-  for (int k = 0; k < 3; k++) v[k] = creal(vY[k]);
-  pair_put_node(ws, 1, q, v);
-  for (int k = 0; k < 3; k++) v[k] = creal(vZ[k]);
-  pair_put_node(ws, 2, q, v);
-  if (ncol == 6) {
-    for (int k = 0; k < 3; k++) v[k] = cimag(vX[k]);
-    pair_put_node(ws, 3, q, v);
-    for (int k = 0; k < 3; k++) v[k] = cimag(vY[k]);
-    pair_put_node(ws, 4, q, v);
-    for (int k = 0; k < 3; k++) v[k] = cimag(vZ[k]);
-    pair_put_node(ws, 5, q, v);
+  double complex c[3][3];
+  pair_mode_columns((const double complex(*)[3])U, s, w, c);
+  for (int col = 0; col < ncol; col++) {
+    double v[3];
+    for (int k = 0; k < 3; k++) v[k] = col < 3 ? creal(c[col][k]) : cimag(c[col - 3][k]);
+    pair_put_node(ws, col, q, v);
   }
 }
 
