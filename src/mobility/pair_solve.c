@@ -455,10 +455,10 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
 
 /* B := A^{-1} B (A square, contiguous row-major; B n x nrhs with its tda), A overwritten;
  * L the system's order (messages).  GSL's LU on the CBLAS (OpenBLAS when linked).  LAPACK's
- * blocked dgetrf/dgetrs (OpenBLAS) was tried: 0.15 ms less per 248-row sector, but on the
- * row-major A it factors A^T, and the rounding noise of the far samples' order steps grew by
- * half (mean |step| of mu11_xx at z1 = 201: 1.06e-15 against 0.69e-15), which the far
- * weights (~ s^3) of the self part turned into 2.2x larger stored estimates at gap 200
+ * blocked dgetrf/dgetrs (OpenBLAS) was tried (commit a85e7bc): on the row-major A it factors
+ * A^T, and the rounding noise of the far samples' order steps grew about sixfold (mean |step|
+ * of mu11_xx at z1 = 201: 4.4-4.7e-16 against 0.8-7.6e-17, build/bench/bench_self_floor),
+ * which the far weights (~ s^3) of the self part turned into doubled stored estimates at gap 200
  * (docs/hydrodynamics.md "Convergence and cost"). */
 static int dense_solve(ewdls_pair_workspace *ws, gsl_matrix *A, gsl_matrix *B, int sec, int L) {
   gsl_permutation pv = {A->size1, ws->perm[sec]->data};

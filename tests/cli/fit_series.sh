@@ -43,10 +43,11 @@ check "[ \"\$($q fit-series "$tmp/fit.csv" $common --radius 100 --format csv)\" 
 check "[ \"\$($q fit-series - $common --radius 100 --format csv <"$tmp/scan.csv")\" = \"\$out\" ]"
 # --kd 2.6 at a = 100 nm is kappa = 0.013 1/nm: the same numbers except chi2_dof (~1e-20,
 # pure rounding noise of kappa = kd/(2a) against 0.013) and the table-error columns 13-14,
-# whose last printed digit (12 digits) that rounding can move: equal to 1e-10 relative
+# whose last printed digit (12 significant digits) that rounding can move: equal to one
+# unit of that digit, at most 1e-11 relative (measured: 1.5e-12)
 kdout=$($q fit-series "$tmp/scan.csv" --scan qpar --kd 2.6 --qperp 0.015 --temperature 293.15 --viscosity 1.0 --radius 100 --format csv)
 check "[ \"\$(echo \"\$kdout\" | cut -d, -f1-9,11-12)\" = \"\$(echo \"\$out\" | cut -d, -f1-9,11-12)\" ]"
-check "paste -d, <(echo \"\$kdout\" | tail -1 | cut -d, -f13-14) <(echo \"\$out\" | tail -1 | cut -d, -f13-14) | awk -F, '{ for (i = 1; i <= 2; i++) { d = \$i - \$(i + 2); if (d * d > 1e-20 * \$(i + 2) * \$(i + 2)) exit 1 } }'"
+check "paste -d, <(echo \"\$kdout\" | tail -1 | cut -d, -f13-14) <(echo \"\$out\" | tail -1 | cut -d, -f13-14) | awk -F, '{ for (i = 1; i <= 2; i++) { d = \$i - \$(i + 2); if (d * d > 1e-22 * \$(i + 2) * \$(i + 2)) exit 1 } }'"
 # --fit-radius from 90 nm: a = 100 nm back (data rounding moves it by ~1e-10 nm; 1e-6 nm
 # allowed), phi = 0.1, corr between -1 and 0 (a larger radius and a larger phi both slow Gamma)
 out=$($q fit-series "$tmp/scan.csv" $common --radius 90 --fit-radius --format csv --plot "$tmp/fit.svg")
