@@ -1,6 +1,6 @@
 # ewdls-virial: second-virial EWDLS tables near a wall.
 cmake_minimum_required(VERSION 3.20)
-project(ewdls-virial VERSION 2.0.0 LANGUAGES C)
+project(ewdls-virial VERSION 3.0.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)

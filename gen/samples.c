@@ -182,10 +182,10 @@ int samples_solve(samples_solver *sv, const ewdls_cache_key *keys, const size_t 
     }
     ewdls_cache_value *v = &out[idx[t]];
     memset(v, 0, sizeof *v);
-    memcpy(v->mu11, r.mu11, sizeof r.mu11);
+    memcpy(v->dmu11, r.dmu11, sizeof r.dmu11);
     memcpy(v->mu12, r.mu12, sizeof r.mu12);
     if (k->order_low) {
-      memcpy(v->mu11_low, rl.mu11, sizeof rl.mu11);
+      memcpy(v->dmu11_low, rl.dmu11, sizeof rl.dmu11);
       memcpy(v->mu12_low, rl.mu12, sizeof rl.mu12);
     }
   }

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ewdls_wall.h"
 #include "steps.h"
 
 /* Presets: orders from the convergence table in docs/hydrodynamics.md; node counts
@@ -91,8 +90,6 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
   gen_step_begin(&st);
   m = 0;
   for (size_t i = 0; i < ng && !s && *complete; i++) {
-    ewdls_result fpa, fpe;
-    if ((s = ewdls_wall_fpar_gap(gaps[i], &fpa)) || (s = ewdls_wall_fperp_gap(gaps[i], &fpe))) break;
     double a[NRULE][2];
     const ewdls_self_rule *fine = rules[i * NSET], *coarse = rules[i * NSET + 1];
     for (int r = 0; r < NRULE; r++) {
@@ -100,11 +97,14 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
       const ewdls_self_rule *rl = r ? coarse : fine;
       const ewdls_cache_value *v = val + m + (r ? fine->n : 0);
       /* Azimuthal average of the lab-frame xx component: (xx + yy)/2 of the frame
-       * with sphere 2 on the x axis (docs/derivations/self-part.md). */
+       * with sphere 2 on the x axis (docs/derivations/self-part.md).  The integrand
+       * mu11 - f(gap) is the solver's dmu11, computed directly (docs/derivations/pair.md
+       * §10): formed by subtraction it would keep ~1e-16 absolute, which the far shell's
+       * weights (up to 3.3e9 at gap 200) multiply. */
       for (size_t j = 0; j < rl->n; j++) {
-        const double(*mu)[3] = r == 2 ? v[j].mu11_low : v[j].mu11;
-        g[j] = 0.5 * (mu[0][0] + mu[1][1]) - fpa.val;
-        g[rl->n + j] = mu[2][2] - fpe.val;
+        const double(*dmu)[3] = r == 2 ? v[j].dmu11_low : v[j].dmu11;
+        g[j] = 0.5 * (dmu[0][0] + dmu[1][1]);
+        g[rl->n + j] = dmu[2][2];
       }
       ewdls_self_reduce(rl, g, g + rl->n, &a[r][0], &a[r][1]);
     }

@@ -37,9 +37,9 @@ static void entry(int i, ewdls_cache_key *k, ewdls_cache_value *v) {
   k->wall_only = (i / 4) % 2;
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
-      v->mu11[a][b] = 1.0 / (1.0 + i + 3 * a + b);
+      v->dmu11[a][b] = 1.0 / (1.0 + i + 3 * a + b);
       v->mu12[a][b] = -1.0 / (2.0 + i * 1.5 + 3 * a + b);
-      v->mu11_low[a][b] = k->order_low ? 1.0 / (1.5 + i + 3 * a + b) : 0.0;
+      v->dmu11_low[a][b] = k->order_low ? 1.0 / (1.5 + i + 3 * a + b) : 0.0;
       v->mu12_low[a][b] = k->order_low ? -1.0 / (2.5 + i * 1.5 + 3 * a + b) : 0.0;
     }
 }
@@ -185,7 +185,7 @@ int main(void) {
   /* a conflicting file is refused on merge */
   ewdls_cache *g = cache_new("solver-x");
   entry(3, &k, &v);
-  v.mu11[0][0] += 1e-3;
+  v.dmu11[0][0] += 1e-3;
   ewdls_cache_insert(g, &k, &v);
   ewdls_cache_save(g, pc, "test", "0", "none");
   EWDLS_CHECK(ewdls_cache_load(c, pc) == EWDLS_EFAILED, "merge of a conflicting cache refused");

@@ -90,8 +90,8 @@ static void cache_entry(int i, ewdls_cache_key *k, ewdls_cache_value *v) {
   k->order_low = 4, k->wall_only = 0;
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
-      v->mu11[a][b] = 1.0 / (1 + i + a + b), v->mu12[a][b] = -1.0 / (2 + i + a * b);
-      v->mu11_low[a][b] = 1.0 / (3 + i + a + b), v->mu12_low[a][b] = -1.0 / (4 + i + a * b);
+      v->dmu11[a][b] = 1.0 / (1 + i + a + b), v->mu12[a][b] = -1.0 / (2 + i + a * b);
+      v->dmu11_low[a][b] = 1.0 / (3 + i + a + b), v->mu12_low[a][b] = -1.0 / (4 + i + a * b);
     }
 }
 

@@ -64,14 +64,18 @@ int main(void) {
 
   /* reuse: same heights, another lateral distance -> both heights hit */
   {
-    const unsigned long h0 = used->self_img.hits, w0 = used->wall_corr.hits, m0 = used->self_img.misses;
+    const unsigned long h0 = used->self_img.hits, w0 = used->wall_exact.hits, m0 = used->self_img.misses;
+    const unsigned long o0 = used->one_sol.hits, om0 = used->one_sol.misses;
     ewdls_pair_result r;
     EWDLS_CHECK(ewdls_pair_mobility(used, 1.5, 2.5, 7.0, NULL, &r) == 0, "same heights");
     EWDLS_CHECK(used->self_img.hits == h0 + 2 && used->self_img.misses == m0,
                 "self-image blocks reused at known heights: hits +%lu, misses +%lu", used->self_img.hits - h0,
                 used->self_img.misses - m0);
-    EWDLS_CHECK(used->wall_corr.hits == w0 + 2, "sphere-wall corrections reused: hits +%lu",
-                used->wall_corr.hits - w0);
+    EWDLS_CHECK(used->wall_exact.hits == w0 + 2, "exact one-sphere frictions reused: hits +%lu",
+                used->wall_exact.hits - w0);
+    EWDLS_CHECK(used->one_sol.hits == o0 + 2 && used->one_sol.misses == om0,
+                "one-sphere solutions reused at known heights: hits +%lu, misses +%lu", used->one_sol.hits - o0,
+                used->one_sol.misses - om0);
     EWDLS_CHECK(ewdls_pair_mobility(used, 1.5, 9.25, 7.0, NULL, &r) == 0, "new height");
     EWDLS_CHECK(used->self_img.misses == m0 + 1, "one new height, one miss: +%lu", used->self_img.misses - m0);
   }

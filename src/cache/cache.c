@@ -1,5 +1,5 @@
 /* cache.c: the mobility-sample cache (ewdls_cache.h): an open-addressing hash table of
- * (configuration, orders, lubrication) -> (mu11, mu12 at both orders), stored in an HDF5 file through src/db. */
+ * (configuration, orders, lubrication) -> (dmu11, mu12 at both orders), stored in an HDF5 file through src/db. */
 #define _POSIX_C_SOURCE 200809L /* strdup, fcntl locks */
 #include "ewdls_cache.h"
 
@@ -176,7 +176,7 @@ static int grow(ewdls_cache *c) {
 static int value_finite(const ewdls_cache_value *v) {
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
-      if (!isfinite(v->mu11[i][j]) || !isfinite(v->mu12[i][j]) || !isfinite(v->mu11_low[i][j]) ||
+      if (!isfinite(v->dmu11[i][j]) || !isfinite(v->mu12[i][j]) || !isfinite(v->dmu11_low[i][j]) ||
           !isfinite(v->mu12_low[i][j]))
         return 0;
   return 1;
@@ -308,10 +308,10 @@ static int write_file(const ewdls_cache *c, const char *path, const char *progra
       (s = ewdls_db_writer_put_axis(w, ak[0], n, index, "1", "entry number (entries sorted by key)")) ||
       (s = ewdls_db_writer_put_axis(w, ak[1], NKEY, kf, "1", "0 z1, 1 z2, 2 rho (units a), 3 multipole order, 4 embedded lower order (0: none), "
                                     "5 sphere-wall lubrication correction only (1) or both (0)")) ||
-      (s = ewdls_db_writer_put_axis(w, am[1], NVAL, vf, "1", "0..8 mu11, 9..17 mu12 at the order, 18..26 mu11, 27..35 mu12 at the "
+      (s = ewdls_db_writer_put_axis(w, am[1], NVAL, vf, "1", "0..8 dmu11 = mu11 - mu_s(z1), 9..17 mu12 at the order, 18..26 dmu11, 27..35 mu12 at the "
                                     "lower order (zero without one); row-major (x, y, z)")) ||
       (s = ewdls_db_writer_put(w, "/cache/key", 2, dk, ak, key, NULL, "a", "configuration and order of each sample")) ||
-      (s = ewdls_db_writer_put(w, "/cache/mu", 2, dm, am, mu, NULL, "mu0", "mu11 and mu12 of each sample at both orders")) ||
+      (s = ewdls_db_writer_put(w, "/cache/mu", 2, dm, am, mu, NULL, "mu0", "dmu11 and mu12 of each sample at both orders")) ||
       (s = ewdls_db_writer_commit(w)))
     goto done;
 done:

@@ -3,8 +3,9 @@
  * Every two-sphere-plus-wall mobility the generator evaluates is a sample: the key is
  * the configuration (z1, z2, rho in units of a, sphere 1 at (0, 0, z1), sphere 2 at
  * (rho, 0, z2)), the multipole order L, the embedded lower order (ewdls_pair_mobility_embedded;
- * 0 for none) and the lubrication corrections applied; the value is mu11 and mu12 at both
- * orders (units mu0, ewdls_pair_result).  A cache belongs to one solver (EWDLS_PAIR_SOLVER_ID of
+ * 0 for none) and the lubrication corrections applied; the value is dmu11 (the neighbour's
+ * part of sphere 1's self-mobility, mu11 - mu_s(z1), computed directly by the solver; what the
+ * self part integrates) and mu12 at both orders (units mu0, ewdls_pair_result).  A cache belongs to one solver (EWDLS_PAIR_SOLVER_ID of
  * ewdls_pair.h: a change of the hydrodynamics changes the id, so stale samples are
  * never reused).  Keys match bitwise: the generator's quadrature rules produce the
  * same doubles on every run, so a rerun with unchanged hydrodynamics finds every
@@ -28,7 +29,7 @@
  * File: an HDF5 database of docs/database.md's conventions (atomic write, checksums,
  * provenance) with group /cache: attribute "solver", axes /cache/index (n),
  * /cache/key_field (6: z1, z2, rho, order, order_low, wall_only), /cache/value_field (36:
- * mu11, mu12, mu11_low, mu12_low, row-major), data /cache/key [n][6] and /cache/mu [n][36].
+ * dmu11, mu12, dmu11_low, mu12_low, row-major), data /cache/key [n][6] and /cache/mu [n][36].
  */
 #ifndef EWDLS_CACHE_H
 #define EWDLS_CACHE_H
@@ -45,8 +46,8 @@ typedef struct {
 } ewdls_cache_key;
 
 typedef struct {
-  double mu11[3][3], mu12[3][3];         /* at order L, units mu0 */
-  double mu11_low[3][3], mu12_low[3][3]; /* at order_low (zero when order_low = 0) */
+  double dmu11[3][3], mu12[3][3];         /* at order L, units mu0 (dmu11 of ewdls_pair_result) */
+  double dmu11_low[3][3], mu12_low[3][3]; /* at order_low (zero when order_low = 0) */
 } ewdls_cache_value;
 
 typedef struct ewdls_cache ewdls_cache;

@@ -15,7 +15,10 @@
  * Bhattacharya, Blawzdziewicz & Wajnryb, Physica A 356, 294 (2005) for the wall).
  * Lubrication: pairwise corrections in the friction representation,
  *   zeta = zeta^(L) + [zeta2^exact - zeta2^(L)] + sum_i [zeta_sw^exact(z_i) - zeta_sw^(L)(z_i)],
- * exact functions from ewdls_twosphere.h (Jeffrey & Onishi 1984) and ewdls_wall.h.
+ * exact functions from ewdls_twosphere.h (Jeffrey & Onishi 1984) and ewdls_wall.h, evaluated
+ * as zeta = sum_i zeta_sw^exact(z_i) + dzeta, dzeta the neighbour's part solved for directly
+ * (docs/derivations/pair.md §10); the sphere-sphere bracket is left out where it is below
+ * 1e-18 (centre distance 12.8 at L = 8; docs/hydrodynamics.md "Far pairs").
  *
  * Contact: gaps (z_i - 1 or |r12| - 2) below 1e-12 are evaluated at 1e-12 (the exact
  * lubrication functions diverge at zero gap); the returned mobilities there are finite
@@ -63,8 +66,11 @@
  * embedded one of ewdls_pair_mobility_embedded, no longer a separate solve; v4: the
  * sphere-sphere blocks come from the frame of the line of centres, rotated, and the wall
  * images from half the nodes and the mirror symmetry, docs/derivations/pair.md §9; results
- * move at the level of the projection's aliasing, far below the truncation error). */
-#define EWDLS_PAIR_SOLVER_ID "ewdls-pair multipole+images+lubrication v4"
+ * move at the level of the projection's aliasing, far below the truncation error; v5: the
+ * neighbour's part of the friction solved for directly and the one-sphere part exact,
+ * docs/derivations/pair.md §10, results move at the level of rounding, and the sphere-sphere
+ * correction left out beyond pair_lub_skip_distance, where it is below 1e-18). */
+#define EWDLS_PAIR_SOLVER_ID "ewdls-pair multipole+images+lubrication v5"
 
 typedef struct ewdls_pair_workspace ewdls_pair_workspace;
 
@@ -90,6 +96,13 @@ typedef struct {
   double zeta[12][12];
   /* Largest |zeta_ij - zeta_ji| before symmetrisation (a round-off/aliasing indicator). */
   double asym;
+  /* The neighbour's part of the self-mobilities, units mu0: dmu11 = mu11 - mu_s(z1), dmu22 =
+   * mu22 - mu_s(z2), with mu_s the torque-free mobility of one sphere alone (with the wall
+   * and a lubrication mode: the exact one of ewdls_wall.h; EWDLS_PAIR_LUB_NONE: the same
+   * multipole solver's; no wall: 1).  Computed directly (docs/derivations/pair.md §10), so
+   * its rounding is relative to itself, not to mu11: far from the neighbour mu11 - mu_s
+   * formed by subtraction keeps only ~1e-16 absolute. */
+  double dmu11[3][3], dmu22[3][3];
 } ewdls_pair_result;
 
 /* Planning: Gauss-Legendre/FFT grid (L + 4 nodes in theta, 2L + 8 in phi), FFTW plans

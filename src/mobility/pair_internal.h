@@ -101,7 +101,7 @@ struct ewdls_pair_workspace {
   fftw_plan plan;
   double complex *tab_d, *tab_i; /* solid-harmonic tables at the nodes: direct, image */
   pair_index full, axi;
-  /* The embedded lower order (pair_friction_embedded): Llow (0: none prepared), the
+  /* The embedded lower order (pair_friction_split, pair_friction_free): Llow (0: none prepared), the
    * index of its unknowns (degree <= Llow) and the storage of its sub-system (two
    * spheres with the wall, then the free pair); allocated on first use. */
   int Llow;
@@ -118,8 +118,14 @@ struct ewdls_pair_workspace {
   double *axial_K[2], *axial_tmp;
   double *self_scratch;      /* one self-image block, when check_leak bypasses the cache */
   pair_hcache self_img;      /* self-image blocks by height (full index, both sectors) */
-  pair_hcache wall_corr;     /* sphere-wall corrections [6][6] by height (pair_mobility.c) */
-  pair_hcache wall_corr_low; /* the same at the embedded order ws->Llow */
+  /* One sphere's solution X0 = D^{-1} b of its own system (D = I + self image, b the rigid
+   * motions; pair_solve.c "The neighbour's part") by height: full index, and sub index at
+   * the embedded order ws->Llow (dropped on a change of Llow). */
+  pair_hcache one_sol, one_sol_low;
+  double *one_A;             /* scratch: one sphere's D (largest sector), LU in place */
+  size_t *one_perm;          /* its row permutation */
+  double *one_x;             /* both spheres' X0 when not cached (no wall: X0 = b) */
+  pair_hcache wall_exact;    /* exact one-sphere friction and its inverse [2][6][6] by height (pair_mobility.c) */
   const ewdls_twosphere_workspace *tw; /* exact two-sphere functions (lubrication correction) */
   ewdls_twosphere_workspace *tw_own;   /* tw when this workspace allocated it (freed with it) */
   int check_leak; /* 1: project every column on both sectors and record the leak (tests) */
@@ -246,14 +252,25 @@ int pair_friction_raw(ewdls_pair_workspace *ws, pair_geom geom, double z1, doubl
  * sphere-sphere coupling cancel in the correction (docs/derivations/pair.md §7, §9). */
 int pair_friction_wall_and_free(ewdls_pair_workspace *ws, double z1, double z2, double rho,
                                 double zeta_wall[12][12], double zeta_free[12][12]);
-/* The embedded lower order: the same assembled systems truncated to the unknowns and
- * projections of degree <= Llow (1 <= Llow < L), solved after the order-L ones, whose
- * results stay bitwise those of the calls above.  TWO_WALL with the free pair when
- * zeta_free is non-NULL (then zeta_free_low too), or ONE_WALL (zeta's top-left 6x6
- * block, as pair_friction_raw).  EWDLS_EINVAL for an Llow outside [1, L). */
-int pair_friction_embedded(ewdls_pair_workspace *ws, pair_geom geom, double z1, double z2, double rho, int Llow,
-                           double zeta[12][12], double zeta_free[12][12], double zeta_low[12][12],
-                           double zeta_free_low[12][12]);
+/* The neighbour's part of the multipole friction (docs/derivations/pair.md §10):
+ *   zeta^(L) = E_1 zeta1^(L)(z1) E_1^T + E_2 zeta1^(L)(z2) E_2^T + dzeta^(L),
+ * zeta1^(L) one sphere alone (above the wall when wall = 1, in unbounded fluid when 0) and
+ * dzeta^(L) what the other sphere adds, solved for directly (right-hand sides -C X0, C the
+ * coupling blocks, X0 each sphere's own solution), so that it carries rounding relative
+ * to itself, not to the O(1) friction, and vanishes exactly with the couplings.
+ * dzeta in the laboratory frame (sphere 1 at (0, 0, z1), sphere 2 at (rho, 0, z2)); one
+ * (may be NULL) receives the two zeta1^(L) blocks.  Llow > 0 (wall = 1 only): the same at
+ * the embedded order (dzeta_low, one_low), from the same assembly.  The wall-free pair is
+ * solved on its line of centres, where zeta1^(L) is Stokes' drag exactly.  EWDLS_EINVAL for
+ * an Llow outside [1, L) or with wall = 0. */
+int pair_friction_split(ewdls_pair_workspace *ws, int wall, double z1, double z2, double rho, int Llow,
+                        double dzeta[12][12], double one[12][12], double dzeta_low[12][12], double one_low[12][12]);
+/* The free pair (no wall) on its line of centres, rotated to the laboratory frame, with
+ * every unknown of order L: what the sphere-sphere lubrication correction subtracts, built
+ * from the same axial blocks as the wall problem; zeta_low non-NULL: also at the embedded
+ * order Llow (1 <= Llow < L). */
+int pair_friction_free(ewdls_pair_workspace *ws, double z1, double z2, double rho, int Llow, double zeta[12][12],
+                       double zeta_low[12][12]);
 /* Height cache (see pair_hcache): init with entries of `size` doubles under max_bytes;
  * find: the entry of height z or NULL (counts a hit); slot: a place for height z (the
  * least recently used entry when full; counts a miss), NULL when out of memory. */
@@ -263,13 +280,8 @@ double *pair_hcache_find(pair_hcache *c, double z);
 double *pair_hcache_slot(pair_hcache *c, double z);
 
 /* ---- pair_mobility.c ---- */
-/* Friction of the two-sphere problem (wall on/off) with the lubrication corrections
- * named by an EWDLS_PAIR_LUB_* mode; same ordering and units as pair_friction_raw. */
-int pair_friction_corrected(ewdls_pair_workspace *ws, double z1, double z2, double rho, int wall,
-                            int lubrication, double zeta[12][12]);
-/* The same with the wall at order L and at the embedded order Llow (zeta_low), from
- * one assembly (pair_friction_embedded); lubrication ALL or WALL. */
-int pair_friction_corrected_embedded(ewdls_pair_workspace *ws, double z1, double z2, double rho, int lubrication,
-                                     int Llow, double zeta[12][12], double zeta_low[12][12]);
+/* Centre distance beyond which the sphere-sphere lubrication correction at order L is
+ * below 1e-18 (docs/hydrodynamics.md "Far pairs"): it is not added there. */
+double pair_lub_skip_distance(int L);
 
 #endif

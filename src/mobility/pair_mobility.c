@@ -10,8 +10,13 @@
  * line of centres), zeta_sw one sphere above the wall (ewdls_wall.h; multipole part
  * at the same L), E_i the embedding of sphere i's 6x6 block.  The differences in
  * brackets carry the slowly converging near-contact part of each pair interaction.
+ * Evaluated as zeta = zeta0 + dzeta (docs/derivations/pair.md §10): zeta0 the exact
+ * one-sphere frictions, dzeta the neighbour's part of zeta^(L) solved for directly
+ * (pair_friction_split; the multipole one-sphere frictions cancel identically) plus the
+ * sphere-sphere bracket where it is above 1e-18.
  * Then mu = zeta^{-1} (Cholesky: positive definiteness checked), torque-free
- * translational blocks mu11, mu12, mu22 in units mu0 = 1/(6 pi eta a).
+ * translational blocks mu11, mu12, mu22 in units mu0 = 1/(6 pi eta a), and the
+ * neighbour's part of the self-mobilities mu - zeta0^{-1} = -zeta0^{-1} dzeta mu.
  *
  * Contact: the exact functions diverge at zero gap (1/gap and ln(1/gap)); gaps below
  * PAIR_GAP_FLOOR are evaluated at the floor (docs/derivations/pair.md: the mobility
@@ -73,115 +78,146 @@ static int twosphere_exact(const ewdls_twosphere_workspace *tw, const double r[3
   return EWDLS_SUCCESS;
 }
 
-/* Sphere-wall corrections: each sphere's 6x6 block gets exact - multipole(L) of the
- * single sphere above the wall, a function of its height alone (kept per height in
- * ws->wall_corr; bitwise the fresh value, pair_hcache).  zeta_low non-NULL: the same at
- * the embedded order ws->Llow (ws->wall_corr_low), from the same one-wall solve. */
-static int pair_wall_corrections(ewdls_pair_workspace *ws, double z1, double z2, double zeta[12][12],
-                                 double zeta_low[12][12]) {
-  const double zs[2] = {z1, z2};
-  for (int k = 0; k < 2; k++) {
-    const double *c = pair_hcache_find(&ws->wall_corr, zs[k]);
-    const double *cl = zeta_low ? pair_hcache_find(&ws->wall_corr_low, zs[k]) : NULL;
-    if (!c || (zeta_low && !cl)) {
-      double we[6][6], wl[12][12], wll[12][12];
-      int s;
-      if ((s = wall_exact(zs[k], -1.0, we))) return s;
-      if (zeta_low) s = pair_friction_embedded(ws, PAIR_GEOM_ONE_WALL, zs[k], zs[k], 0.0, ws->Llow, wl, NULL, wll, NULL);
-      else s = pair_friction_raw(ws, PAIR_GEOM_ONE_WALL, zs[k], zs[k], 0.0, wl);
-      if (s) return s;
-      double *d = c ? NULL : pair_hcache_slot(&ws->wall_corr, zs[k]);
-      double *dl = zeta_low && !cl ? pair_hcache_slot(&ws->wall_corr_low, zs[k]) : NULL;
-      if ((!c && !d) || (zeta_low && !cl && !dl))
-        return ewdls_status_set(EWDLS_ENOMEM, "pair: out of memory (height cache)");
-      for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) {
-          if (d) d[6 * i + j] = we[i][j] - wl[i][j];
-          if (dl) dl[6 * i + j] = we[i][j] - wll[i][j];
-        }
-      if (d) c = d;
-      if (dl) cl = dl;
-    }
-    for (int i = 0; i < 6; i++)
-      for (int j = 0; j < 6; j++) {
-        zeta[6 * k + i][6 * k + j] += c[6 * i + j];
-        if (zeta_low) zeta_low[6 * k + i][6 * k + j] += cl[6 * i + j];
-      }
-  }
+/* Far pairs (docs/hydrodynamics.md "Far pairs", tests/bench/bench_lub_far.c): the correction
+ * zeta2^exact - zeta2^(L) is the free pair's truncation error, measured below
+ *   B(L, s) = 0.5 * 12^-L * (4/s)^(2L + 2)
+ * at every s = 4 .. 32 and L = 2 .. 12 where it stands above rounding (at most 0.55 B; it
+ * falls like s^-(2L+2.4 .. 3.4), faster than B).  Where B < 1e-18, a hundredth of the rounding of an O(1)
+ * entry (2^-53), adding it would only add that rounding (5e-16 measured, the difference of
+ * two O(1) frictions) to the neighbour's part; it is left out there. */
+#define LUB_SKIP_BOUND 1e-18
+
+double pair_lub_skip_distance(int L) {
+  return 4.0 * pow(0.5 * pow(12.0, -L) / LUB_SKIP_BOUND, 1.0 / (2.0 * L + 2.0));
+}
+
+/* The parts of the corrected friction zeta = zeta0 + dzeta (docs/derivations/pair.md §10):
+ * zeta0 the two spheres alone (block diagonal, symmetric) with its inverse mu0, dzeta what
+ * the neighbour adds, including the lubrication correction. */
+typedef struct {
+  double zeta0[12][12], mu0[12][12], dzeta[12][12];
+} pair_parts;
+
+/* Invert the symmetric positive definite 6x6 block b of z0 into the same block of m0. */
+static int invert_block(const double z0[12][12], int b, double m0[12][12]) {
+  double a[36];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) a[6 * i + j] = z0[6 * b + i][6 * b + j];
+  gsl_matrix_view M = gsl_matrix_view_array(a, 6, 6);
+  if (EWDLS_GSL(gsl_linalg_cholesky_decomp1(&M.matrix)) || EWDLS_GSL(gsl_linalg_cholesky_invert(&M.matrix)))
+    return ewdls_status_set(EWDLS_EFAILED, "pair mobility: one-sphere friction not positive definite");
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) m0[6 * b + i][6 * b + j] = a[6 * i + j];
   return EWDLS_SUCCESS;
 }
 
-int pair_friction_corrected(ewdls_pair_workspace *ws, double z1, double z2, double rho, int wall,
-                            int lubrication, double zeta[12][12]) {
-  int s;
-  double ml[12][12];
-  if (wall && lubrication == EWDLS_PAIR_LUB_ALL) {
-    /* the wall problem and the free two spheres it subtracts, from one evaluation */
-    if ((s = pair_friction_wall_and_free(ws, z1, z2, rho, zeta, ml))) return s;
-  } else if (wall) {
-    if ((s = pair_friction_raw(ws, PAIR_GEOM_TWO_WALL, z1, z2, rho, zeta))) return s;
-  } else {
-    if ((s = pair_friction_raw(ws, PAIR_GEOM_TWO_FREE, z1, z2, rho, zeta))) return s;
-  }
-  if (lubrication == EWDLS_PAIR_LUB_NONE) return EWDLS_SUCCESS;
-  if (lubrication != EWDLS_PAIR_LUB_ALL && lubrication != EWDLS_PAIR_LUB_WALL)
-    return ewdls_status_set(EWDLS_EINVAL, "pair: unknown lubrication mode %d", lubrication);
-  if (lubrication == EWDLS_PAIR_LUB_WALL) {
-    if (!wall) return EWDLS_SUCCESS; /* no wall: nothing to correct */
-    return pair_wall_corrections(ws, z1, z2, zeta, NULL);
-  }
-  if (!ws->tw)
-    return ewdls_status_set(EWDLS_EINVAL, "pair: this workspace has no exact two-sphere functions");
-  double ex[12][12];
-  const double r[3] = {rho, 0.0, z2 - z1};
-  if ((s = twosphere_exact(ws->tw, r, ex))) return s;
-  /* With the wall, ml is the free pair built from the same sphere-sphere blocks as the
-   * wall solve (pair_friction_wall_and_free: both from the axial evaluation of
-   * pair_axial.c): the quadrature error of the neighbour's field (at s = 2.1, L = 8 the raw
-   * friction moved by 7e-3 between laboratory-frame grids) cancels only in a like-for-like
-   * subtraction (docs/derivations/pair.md §9). */
-  if (!wall) memcpy(ml, zeta, sizeof ml);
-  for (int i = 0; i < 12; i++)
-    for (int j = 0; j < 12; j++) zeta[i][j] += ex[i][j] - ml[i][j];
-  return wall ? pair_wall_corrections(ws, z1, z2, zeta, NULL) : EWDLS_SUCCESS;
+/* Block b of zeta0 symmetrised from src (6x6, row-major with stride ld) and its inverse. */
+static int put_one(pair_parts *p, int b, const double *src, size_t ld) {
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) p->zeta0[6 * b + i][6 * b + j] = 0.5 * (src[i * ld + j] + src[j * ld + i]);
+  return invert_block((const double(*)[12])p->zeta0, b, p->mu0);
 }
 
-int pair_friction_corrected_embedded(ewdls_pair_workspace *ws, double z1, double z2, double rho, int lubrication,
-                                     int Llow, double zeta[12][12], double zeta_low[12][12]) {
-  if (lubrication != EWDLS_PAIR_LUB_NONE && lubrication != EWDLS_PAIR_LUB_ALL && lubrication != EWDLS_PAIR_LUB_WALL)
-    return ewdls_status_set(EWDLS_EINVAL, "pair: unknown lubrication mode %d", lubrication);
-  if (lubrication == EWDLS_PAIR_LUB_ALL && !ws->tw)
-    return ewdls_status_set(EWDLS_EINVAL, "pair: this workspace has no exact two-sphere functions");
-  const int all = lubrication == EWDLS_PAIR_LUB_ALL;
-  double ml[12][12], mll[12][12];
-  int s = pair_friction_embedded(ws, PAIR_GEOM_TWO_WALL, z1, z2, rho, Llow, zeta, all ? ml : NULL, zeta_low,
-                                 all ? mll : NULL);
-  if (s || lubrication == EWDLS_PAIR_LUB_NONE) return s;
-  if (all) {
-    /* the like-for-like subtraction of pair_friction_corrected, at both orders */
-    double ex[12][12];
-    const double r[3] = {rho, 0.0, z2 - z1};
-    if ((s = twosphere_exact(ws->tw, r, ex))) return s;
-    for (int i = 0; i < 12; i++)
-      for (int j = 0; j < 12; j++) {
-        zeta[i][j] += ex[i][j] - ml[i][j];
-        zeta_low[i][j] += ex[i][j] - mll[i][j];
+/* zeta0 of the sphere at height z: the exact one-sphere friction (ewdls_wall.h), kept by height
+ * with its inverse (ws->wall_exact; a cached entry is bitwise a fresh one). */
+static int put_exact(ewdls_pair_workspace *ws, double z, int b, pair_parts *p, pair_parts *pl) {
+  double *c = pair_hcache_find(&ws->wall_exact, z);
+  if (!c) {
+    double we[6][6];
+    pair_parts t;
+    int s;
+    if ((s = wall_exact(z, -1.0, we)) || (s = put_one(&t, 0, &we[0][0], 6))) return s;
+    if (!(c = pair_hcache_slot(&ws->wall_exact, z)))
+      return ewdls_status_set(EWDLS_ENOMEM, "pair: out of memory (height cache)");
+    for (int i = 0; i < 6; i++)
+      for (int j = 0; j < 6; j++) {
+        c[6 * i + j] = t.zeta0[i][j];
+        c[36 + 6 * i + j] = t.mu0[i][j];
       }
   }
-  return pair_wall_corrections(ws, z1, z2, zeta, zeta_low);
+  pair_parts *q[2] = {p, pl};
+  for (int k = 0; k < 2; k++)
+    if (q[k])
+      for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+          q[k]->zeta0[6 * b + i][6 * b + j] = c[6 * i + j];
+          q[k]->mu0[6 * b + i][6 * b + j] = c[36 + 6 * i + j];
+        }
+  return EWDLS_SUCCESS;
 }
 
-/* Symmetrise the friction (recording the asymmetry), invert it (Cholesky) and keep the
- * torque-free translational blocks. */
-static int mobility_from_friction(double z1, double z2, double rho, int L,
-                                  double zeta[12][12], ewdls_pair_result *res) {
-  double asym = 0.0;
+/* The parts at order L (p) and, Llow > 0, at the embedded order (pl), for options o. */
+static int parts_compute(ewdls_pair_workspace *ws, double z1, double z2, double rho, const ewdls_pair_options *o,
+                         int Llow, pair_parts *p, pair_parts *pl) {
+  const int lub = o->lubrication;
+  if (lub != EWDLS_PAIR_LUB_NONE && lub != EWDLS_PAIR_LUB_ALL && lub != EWDLS_PAIR_LUB_WALL)
+    return ewdls_status_set(EWDLS_EINVAL, "pair: unknown lubrication mode %d", lub);
+  if (lub == EWDLS_PAIR_LUB_ALL && !ws->tw)
+    return ewdls_status_set(EWDLS_EINVAL, "pair: this workspace has no exact two-sphere functions");
+  const int raw_one = o->wall && lub == EWDLS_PAIR_LUB_NONE;
+  double one[12][12], one_low[12][12];
+  int s = pair_friction_split(ws, o->wall, z1, z2, rho, Llow, p->dzeta, raw_one ? one : NULL, pl ? pl->dzeta : NULL,
+                              raw_one && pl ? one_low : NULL);
+  if (s) return s;
+  pair_parts *q[2] = {p, pl};
+  for (int k = 0; k < 2; k++)
+    if (q[k]) {
+      memset(q[k]->zeta0, 0, sizeof q[k]->zeta0);
+      memset(q[k]->mu0, 0, sizeof q[k]->mu0);
+    }
+  if (!o->wall) {
+    /* one sphere in unbounded fluid: Stokes' drag, 1 and 4/3 in units 6 pi eta a^k */
+    for (int i = 0; i < 12; i++) {
+      p->zeta0[i][i] = i % 6 < 3 ? 1.0 : 4.0 / 3.0;
+      p->mu0[i][i] = i % 6 < 3 ? 1.0 : 0.75;
+    }
+  } else if (raw_one) {
+    for (int b = 0; b < 2; b++)
+      if ((s = put_one(p, b, &one[6 * b][6 * b], 12)) || (pl && (s = put_one(pl, b, &one_low[6 * b][6 * b], 12))))
+        return s;
+  } else {
+    if ((s = put_exact(ws, z1, 0, p, pl)) || (s = put_exact(ws, z2, 1, p, pl))) return s;
+  }
+  if (lub != EWDLS_PAIR_LUB_ALL) return EWDLS_SUCCESS;
+  /* the sphere-sphere correction zeta2^exact - zeta2^(L) where it is above LUB_SKIP_BOUND */
+  const double sdist = hypot(rho, z2 - z1);
+  const int at_L = sdist < pair_lub_skip_distance(ws->L), at_low = pl && sdist < pair_lub_skip_distance(Llow);
+  if (!at_L && !at_low) return EWDLS_SUCCESS;
+  double ex[12][12], ml[12][12], mll[12][12];
+  const double r[3] = {rho, 0.0, z2 - z1};
+  if ((s = twosphere_exact(ws->tw, r, ex))) return s;
+  if (!o->wall) {
+    /* the free pair itself: zeta = zeta2^exact */
+    for (int i = 0; i < 12; i++)
+      for (int j = 0; j < 12; j++) p->dzeta[i][j] = ex[i][j] - p->zeta0[i][j];
+    return EWDLS_SUCCESS;
+  }
+  /* like for like: the free pair from the same axial blocks as the wall problem (at s = 2.1,
+   * L = 8 the raw friction moved by 7e-3 between laboratory-frame grids; the error cancels
+   * only in this subtraction, docs/derivations/pair.md §9) */
+  if ((s = pair_friction_free(ws, z1, z2, rho, Llow, ml, at_low ? mll : NULL))) return s;
+  for (int i = 0; i < 12; i++)
+    for (int j = 0; j < 12; j++) {
+      if (at_L) p->dzeta[i][j] += ex[i][j] - ml[i][j];
+      if (at_low) pl->dzeta[i][j] += ex[i][j] - mll[i][j];
+    }
+  return EWDLS_SUCCESS;
+}
+
+/* Symmetrise the neighbour's part (recording its asymmetry), invert zeta = zeta0 + dzeta
+ * (Cholesky), keep the torque-free translational blocks, and the neighbour's part of the
+ * self-mobilities directly: mu - mu0 = -mu0 dzeta mu (exact for mu0 = zeta0^-1, mu = zeta^-1),
+ * a product of the small dzeta with O(1) matrices, so no O(1) numbers are subtracted. */
+static int mobility_from_parts(double z1, double z2, double rho, int L, pair_parts *p, ewdls_pair_result *res) {
+  double asym = 0.0, zeta[12][12];
   for (int i = 0; i < 12; i++)
     for (int j = 0; j < i; j++) {
-      const double d = fabs(zeta[i][j] - zeta[j][i]);
+      const double d = fabs(p->dzeta[i][j] - p->dzeta[j][i]);
       if (d > asym) asym = d;
-      zeta[i][j] = zeta[j][i] = 0.5 * (zeta[i][j] + zeta[j][i]);
+      p->dzeta[i][j] = p->dzeta[j][i] = 0.5 * (p->dzeta[i][j] + p->dzeta[j][i]);
     }
+  for (int i = 0; i < 12; i++)
+    for (int j = 0; j < 12; j++) zeta[i][j] = p->zeta0[i][j] + p->dzeta[i][j];
   res->asym = asym;
   memcpy(res->zeta, zeta, sizeof res->zeta);
   gsl_matrix_view M = gsl_matrix_view_array(&zeta[0][0], 12, 12);
@@ -198,6 +234,24 @@ static int mobility_from_friction(double z1, double z2, double rho, int L,
       res->mu12[a][b] = zeta[a][6 + b];
       res->mu22[a][b] = zeta[6 + a][6 + b];
     }
+  /* t = dzeta mu on the translational columns of each sphere, then -mu0 t on its rows */
+  for (int sph = 0; sph < 2; sph++) {
+    const int o = 6 * sph;
+    double t[6][3];
+    for (int i = 0; i < 6; i++)
+      for (int b = 0; b < 3; b++) {
+        double v = 0.0;
+        for (int k = 0; k < 12; k++) v += p->dzeta[o + i][k] * zeta[k][o + b];
+        t[i][b] = v;
+      }
+    double(*d)[3] = sph ? res->dmu22 : res->dmu11;
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        double v = 0.0;
+        for (int k = 0; k < 6; k++) v += p->mu0[o + a][o + k] * t[k][b];
+        d[a][b] = -v;
+      }
+  }
   return EWDLS_SUCCESS;
 }
 
@@ -221,9 +275,9 @@ int ewdls_pair_mobility(ewdls_pair_workspace *ws, double z1, double z2, double r
   ewdls_pair_options o;
   int s = mobility_args(ws, z1, z2, rho, opts, res, &o);
   if (s) return s;
-  double zeta[12][12];
-  if ((s = pair_friction_corrected(ws, z1, z2, rho, o.wall, o.lubrication, zeta))) return s;
-  return mobility_from_friction(z1, z2, rho, ws->L, zeta, res);
+  pair_parts p;
+  if ((s = parts_compute(ws, z1, z2, rho, &o, 0, &p, NULL))) return s;
+  return mobility_from_parts(z1, z2, rho, ws->L, &p, res);
 }
 
 int ewdls_pair_mobility_embedded(ewdls_pair_workspace *ws, double z1, double z2, double rho,
@@ -233,9 +287,11 @@ int ewdls_pair_mobility_embedded(ewdls_pair_workspace *ws, double z1, double z2,
   int s = mobility_args(ws, z1, z2, rho, opts, res_low ? (const void *)res : NULL, &o);
   if (s) return s;
   if (!o.wall) return ewdls_status_set(EWDLS_EINVAL, "pair mobility: the embedded order needs the wall (wall = 1)");
-  double zeta[12][12], zeta_low[12][12];
-  if ((s = pair_friction_corrected_embedded(ws, z1, z2, rho, o.lubrication, order_low, zeta, zeta_low)) ||
-      (s = mobility_from_friction(z1, z2, rho, ws->L, zeta, res)))
+  if (order_low < 1 || order_low >= ws->L)
+    return ewdls_status_set(EWDLS_EINVAL, "pair solve: embedded order %d outside [1, %d)", order_low, ws->L);
+  pair_parts p, pl;
+  if ((s = parts_compute(ws, z1, z2, rho, &o, order_low, &p, &pl)) ||
+      (s = mobility_from_parts(z1, z2, rho, ws->L, &p, res)))
     return s;
-  return mobility_from_friction(z1, z2, rho, order_low, zeta_low, res_low);
+  return mobility_from_parts(z1, z2, rho, order_low, &pl, res_low);
 }

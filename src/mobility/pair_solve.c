@@ -67,8 +67,12 @@ void ewdls_pair_workspace_free(ewdls_pair_workspace *ws) {
   free(ws->rhs);
   free(ws->self_scratch);
   pair_hcache_free(&ws->self_img);
-  pair_hcache_free(&ws->wall_corr);
-  pair_hcache_free(&ws->wall_corr_low);
+  pair_hcache_free(&ws->one_sol);
+  pair_hcache_free(&ws->one_sol_low);
+  pair_hcache_free(&ws->wall_exact);
+  free(ws->one_A);
+  free(ws->one_perm);
+  free(ws->one_x);
   for (int s = 0; s < 2; s++) {
     gsl_matrix *sub[2] = {ws->As[s], ws->Bs[s]};
     for (int k = 0; k < 2; k++)
@@ -160,10 +164,16 @@ static int workspace_create(int L, int nth, const ewdls_twosphere_workspace *tw,
   ws->axial_tmp = ok ? malloc((n0 > n1 ? n0 * n0 : n1 * n1) * sizeof(double)) : NULL;
   ws->self_scratch = ok ? malloc((n0 * n0 + n1 * n1) * sizeof(double)) : NULL;
   ws->rhs = ok ? malloc((size_t)6 * 6 * (L + 1) * (L + 1) * sizeof(double)) : NULL;
-  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch && ws->rhs;
+  const size_t nbig = n0 > n1 ? n0 : n1;
+  ws->one_A = ok ? malloc(nbig * nbig * sizeof(double)) : NULL;
+  ws->one_perm = ok ? malloc(nbig * sizeof(size_t)) : NULL;
+  ws->one_x = ok ? malloc(6 * (n0 + n1) * sizeof(double)) : NULL;
+  ok = ok && ws->coefbuf && ws->rot && ws->axial_tmp && ws->self_scratch && ws->rhs && ws->one_A && ws->one_perm &&
+       ws->one_x;
   pair_hcache_init(&ws->self_img, n0 * n0 + n1 * n1, PAIR_HCACHE_BYTES);
-  pair_hcache_init(&ws->wall_corr, 36, PAIR_HCACHE_BYTES);
-  pair_hcache_init(&ws->wall_corr_low, 36, PAIR_HCACHE_BYTES);
+  pair_hcache_init(&ws->one_sol, 3 * (n0 + n1), PAIR_HCACHE_BYTES);
+  pair_hcache_init(&ws->one_sol_low, 1, PAIR_HCACHE_BYTES); /* sized by embed_prepare */
+  pair_hcache_init(&ws->wall_exact, 72, PAIR_HCACHE_BYTES);
   if (!ok) {
     ewdls_pair_workspace_free(ws);
     return ewdls_status_set(EWDLS_ENOMEM, "pair workspace: out of memory (L = %d)", L);
@@ -460,8 +470,8 @@ static int assemble(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, co
  * of mu11_xx at z1 = 201: 4.4-4.7e-16 against 0.8-7.6e-17, build/bench/bench_self_floor),
  * which the far weights (~ s^3) of the self part turned into doubled stored estimates at gap 200
  * (docs/hydrodynamics.md "Convergence and cost"). */
-static int dense_solve(ewdls_pair_workspace *ws, gsl_matrix *A, gsl_matrix *B, int sec, int L) {
-  gsl_permutation pv = {A->size1, ws->perm[sec]->data};
+static int dense_solve(size_t *perm, gsl_matrix *A, gsl_matrix *B, int L) {
+  gsl_permutation pv = {A->size1, perm};
   int signum;
   gsl_permutation_init(&pv);
   if (EWDLS_GSL(gsl_linalg_LU_decomp(A, &pv, &signum)))
@@ -482,24 +492,19 @@ static int dense_solve(ewdls_pair_workspace *ws, gsl_matrix *A, gsl_matrix *B, i
   return EWDLS_SUCCESS;
 }
 
-/* Solve (I + K) c = b by LU and extract the friction (units 6 pi eta a^k). */
-static int solve_system(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, gsl_matrix_view Av[2],
-                        gsl_matrix_view Bv[2], double zeta[12][12]) {
-  const int L = ix->L;
-  /* solve and extract forces */
-  memset(zeta, 0, 144 * sizeof(double));
+/* The friction (units 6 pi eta a^k) from the solved coefficients x (rows: nsph sphere blocks
+ * of ix->ns[sec] unknowns; column a: motion sector_motion[sec][a % 3] of sphere a / 3, the
+ * columns a0 .. a0 + ncol - 1 present, row-major with tda): the rows of zeta of the forces and
+ * torques of sector sec, columns 6 (a / 3) + motion. */
+static void extract_friction(const pair_index *ix, int sec, int nsph, const double *x, size_t tda, int a0, int ncol,
+                             double zeta[12][12]) {
+  const int ns = ix->ns[sec];
   const double k = sqrt(3.0 / (4.0 * M_PI)), f6 = 1.0 / (6.0 * M_PI);
-  for (int sec = 0; sec < 2; sec++) {
-    const int ns = ix->ns[sec];
-    gsl_matrix *A = &Av[sec].matrix, *B = &Bv[sec].matrix;
-    int st = dense_solve(ws, A, B, sec, L);
-    if (st) return st;
-    for (int j = 0; j < nsph; j++)
-      for (int a = 0; a < 3 * nsph; a++) {
+  for (int j = 0; j < nsph; j++)
+      for (int a = a0; a < a0 + ncol; a++) {
         const int gcol = 6 * (a / 3) + sector_motion[sec][a % 3];
-        const double *x = B->data;
-        const size_t tda = B->tda, o = (size_t)j * ns;
-#define COEF(t, cs, n, m) x[(o + pair_index_get(ix, sec, (t), (n), (m))) * tda + a]
+        const size_t o = (size_t)j * ns, ca = (size_t)(a - a0);
+#define COEF(t, cs, n, m) x[(o + pair_index_get(ix, sec, (t), (n), (m))) * tda + ca]
         double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
         if (sec == 0) {
           const double q10 = 3.0 * COEF(PAIR_X, 0, 1, 0) + COEF(PAIR_Y, 0, 1, 0);
@@ -519,6 +524,17 @@ static int solve_system(ewdls_pair_workspace *ws, const pair_index *ix, int nsph
           zeta[6 * j + 3 + c][gcol] = -T[c] * f6;
         }
       }
+}
+
+/* Solve (I + K) c = b by LU and extract the friction (units 6 pi eta a^k). */
+static int solve_system(ewdls_pair_workspace *ws, const pair_index *ix, int nsph, gsl_matrix_view Av[2],
+                        gsl_matrix_view Bv[2], double zeta[12][12]) {
+  memset(zeta, 0, 144 * sizeof(double));
+  for (int sec = 0; sec < 2; sec++) {
+    gsl_matrix *A = &Av[sec].matrix, *B = &Bv[sec].matrix;
+    int st = dense_solve(ws->perm[sec]->data, A, B, ix->L);
+    if (st) return st;
+    extract_friction(ix, sec, nsph, B->data, B->tda, 0, 3 * nsph, zeta);
   }
   return EWDLS_SUCCESS;
 }
@@ -547,9 +563,10 @@ static int embed_prepare(ewdls_pair_workspace *ws, int Llow) {
   free(ws->sub_axi.idx);
   ws->sub.idx = ws->sub_axi.idx = NULL;
   ws->Llow = 0;
-  pair_hcache_free(&ws->wall_corr_low); /* its entries belong to the previous Llow */
+  pair_hcache_free(&ws->one_sol_low); /* its entries belong to the previous Llow */
   int s;
   if ((s = index_init(&ws->sub, Llow, Llow)) || (s = index_init(&ws->sub_axi, Llow, 1))) return s;
+  pair_hcache_init(&ws->one_sol_low, 3 * (size_t)(ws->sub.ns[0] + ws->sub.ns[1]), PAIR_HCACHE_BYTES);
   for (int sec = 0; sec < 2; sec++) {
     gsl_matrix **m[2] = {&ws->As[sec], &ws->Bs[sec]};
     const size_t n = 2 * (size_t)ws->sub.ns[sec];
@@ -623,29 +640,123 @@ static int free_pair(ewdls_pair_workspace *ws, double z1, double z2, double rho,
   return EWDLS_SUCCESS;
 }
 
-int pair_friction_embedded(ewdls_pair_workspace *ws, pair_geom geom, double z1, double z2, double rho, int Llow,
-                           double zeta[12][12], double zeta_free[12][12], double zeta_low[12][12],
-                           double zeta_free_low[12][12]) {
-  if (geom != PAIR_GEOM_TWO_WALL && geom != PAIR_GEOM_ONE_WALL)
-    return ewdls_status_set(EWDLS_EINVAL, "pair solve: no embedded order for geometry %d", (int)geom);
-  int s = embed_prepare(ws, Llow);
-  if (s) return s;
-  const int two = geom == PAIR_GEOM_TWO_WALL, with_free = two && zeta_free;
-  const pair_index *ix = two ? &ws->full : &ws->axi, *sx = two ? &ws->sub : &ws->sub_axi;
-  const double R[2][3] = {{0, 0, z1}, {rho, 0, z2}};
-  gsl_matrix_view Av[2], Bv[2], Asv[2], Bsv[2];
-  if ((s = assemble(ws, ix, two ? 2 : 1, R, 1, Av, Bv))) return s;
-  embed_gather(ix, sx, two ? 2 : 1, Av, Bv, ws->As, ws->Bs, Asv, Bsv);
-  if (!s) s = solve_system(ws, ix, two ? 2 : 1, Av, Bv, zeta);
-  if (!s) s = solve_system(ws, sx, two ? 2 : 1, Asv, Bsv, zeta_low);
-  if (!s && with_free) s = free_pair(ws, z1, z2, rho, zeta_free, zeta_free_low);
-  return s;
+int pair_friction_free(ewdls_pair_workspace *ws, double z1, double z2, double rho, int Llow, double zeta[12][12],
+                       double zeta_low[12][12]) {
+  int s = zeta_low ? embed_prepare(ws, Llow) : EWDLS_SUCCESS;
+  return s ? s : free_pair(ws, z1, z2, rho, zeta, zeta_low);
 }
 
 int pair_friction_wall_and_free(ewdls_pair_workspace *ws, double z1, double z2, double rho,
                                 double zeta_wall[12][12], double zeta_free[12][12]) {
   int s = pair_friction_raw(ws, PAIR_GEOM_TWO_WALL, z1, z2, rho, zeta_wall);
   return s ? s : free_pair(ws, z1, z2, rho, zeta_free, NULL);
+}
+
+/* ---- the neighbour's part (pair_friction_split; docs/derivations/pair.md §10) ----
+ * Ordered by sphere, a sector of the assembled system is
+ *   [ D1  C12 ] [x1]   [b1  0 ]
+ *   [ C21 D2  ] [x2] = [0   b2],   D_j = I + (self image of sphere j), b_j its rigid motions,
+ * and X0 = diag(D1^{-1} b1, D2^{-1} b2) solves it without the couplings C.  The remainder
+ * dX = X - X0 solves the same system with the right-hand sides -C X0 (the diagonal
+ * residuals b_j - D_j x0_j, pure rounding, left out), and its friction is the neighbour's
+ * part dzeta.  Solved this way dzeta is accurate relative to itself: a subtraction of the
+ * one-sphere friction from the pair's would leave ~1e-16 of the O(1) friction, which the
+ * self part's far weights (~ s^3, up to 3e9) turn into its error floor at the largest gaps.
+ * D_j depends on z_j alone, so x0_j is kept by height (ws->one_sol, ws->one_sol_low). */
+
+/* x0 = D^{-1} b of sphere j (block j of the assembled sector matrices Av, Bv with ns
+ * unknowns per sphere), into x (ns x 3, row-major). */
+static int one_solution(ewdls_pair_workspace *ws, const gsl_matrix *A, const gsl_matrix *B, size_t ns, int j,
+                        int L, double *x) {
+  gsl_matrix_view D = gsl_matrix_view_array(ws->one_A, ns, ns);
+  gsl_matrix_view X = gsl_matrix_view_array(x, ns, 3);
+  const size_t o = (size_t)j * ns;
+  for (size_t r = 0; r < ns; r++) {
+    memcpy(ws->one_A + r * ns, A->data + (o + r) * A->tda + o, ns * sizeof(double));
+    memcpy(x + 3 * r, B->data + (o + r) * B->tda + 3 * (size_t)j, 3 * sizeof(double));
+  }
+  return dense_solve(ws->one_perm, &D.matrix, &X.matrix, L);
+}
+
+/* The right-hand sides -C X0 in place of Bv (two spheres) and the one-sphere frictions
+ * into one (NULL: not wanted), for the system of index ix with its one-sphere solutions
+ * from cache c (NULL: no wall, D_j = I exactly and x0_j = b_j). */
+static int split_rhs(ewdls_pair_workspace *ws, const pair_index *ix, pair_hcache *c, const double z[2],
+                     gsl_matrix_view Av[2], gsl_matrix_view Bv[2], double one[12][12]) {
+  double *x0[2];
+  const size_t nsec0 = (size_t)ix->ns[0];
+  for (int j = 0; j < 2; j++) {
+    x0[j] = c ? pair_hcache_find(c, z[j]) : NULL;
+    if (x0[j]) continue;
+    double *slot = c ? pair_hcache_slot(c, z[j]) : ws->one_x + (size_t)j * 3 * (nsec0 + (size_t)ix->ns[1]);
+    if (!slot) return ewdls_status_set(EWDLS_ENOMEM, "pair solve: out of memory (height cache)");
+    for (int sec = 0; sec < 2; sec++) {
+      const size_t ns = (size_t)ix->ns[sec];
+      double *x = slot + (sec ? 3 * nsec0 : 0);
+      int s;
+      if (c) {
+        if ((s = one_solution(ws, &Av[sec].matrix, &Bv[sec].matrix, ns, j, ix->L, x))) return s;
+      } else {
+        const gsl_matrix *B = &Bv[sec].matrix;
+        for (size_t r = 0; r < ns; r++) memcpy(x + 3 * r, B->data + (j * ns + r) * B->tda + 3 * (size_t)j, 3 * sizeof(double));
+      }
+    }
+    x0[j] = slot;
+  }
+  if (one) memset(one, 0, 144 * sizeof(double));
+  for (int sec = 0; sec < 2; sec++) {
+    const size_t ns = (size_t)ix->ns[sec];
+    gsl_matrix *A = &Av[sec].matrix, *B = &Bv[sec].matrix;
+    gsl_matrix_set_zero(B);
+    for (int j = 0; j < 2; j++) {
+      const double *x = x0[j] + (sec ? 3 * nsec0 : 0);
+      if (one) {
+        double blk[12][12];
+        memset(blk, 0, sizeof blk);
+        extract_friction(ix, sec, 1, x, 3, 0, 3, blk);
+        for (int r = 0; r < 6; r++)
+          for (int q = 0; q < 6; q++) one[6 * j + r][6 * j + q] += blk[r][q];
+      }
+      /* rows of the other sphere k, columns of sphere j's motions: -C_kj x0_j */
+      const int k = 1 - j;
+      gsl_matrix_const_view X = gsl_matrix_const_view_array(x, ns, 3);
+      gsl_matrix_view Ckj = gsl_matrix_submatrix(A, (size_t)k * ns, (size_t)j * ns, ns, ns);
+      gsl_matrix_view Bk = gsl_matrix_submatrix(B, (size_t)k * ns, 3 * (size_t)j, ns, 3);
+      if (EWDLS_GSL(gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, -1.0, &Ckj.matrix, &X.matrix, 0.0, &Bk.matrix)))
+        return ewdls_status_set(EWDLS_EFAILED, "pair solve: coupling product failed");
+    }
+  }
+  return EWDLS_SUCCESS;
+}
+
+int pair_friction_split(ewdls_pair_workspace *ws, int wall, double z1, double z2, double rho, int Llow,
+                        double dzeta[12][12], double one[12][12], double dzeta_low[12][12], double one_low[12][12]) {
+  int s;
+  if (Llow && (!wall || !dzeta_low))
+    return ewdls_status_set(EWDLS_EINVAL, "pair solve: the embedded order needs the wall and its output");
+  if (Llow && (s = embed_prepare(ws, Llow))) return s;
+  gsl_matrix_view Av[2], Bv[2], Asv[2], Bsv[2];
+  const double z[2] = {z1, z2};
+  if (!wall) {
+    /* on the line of centres (m <= 1), then rotated as free_pair */
+    const double Rl[2][3] = {{0, 0, 0}, {0, 0, hypot(rho, z2 - z1)}};
+    double dl[12][12], ol[12][12];
+    if ((s = assemble(ws, &ws->axi, 2, Rl, 0, Av, Bv)) || (s = split_rhs(ws, &ws->axi, NULL, z, Av, Bv, one ? ol : NULL)) ||
+        (s = solve_system(ws, &ws->axi, 2, Av, Bv, dl)))
+      return s;
+    rotate_friction(z1, z2, rho, (const double(*)[12])dl, dzeta);
+    if (one) memcpy(one, ol, sizeof ol); /* Stokes' drag: invariant under the rotation */
+    return EWDLS_SUCCESS;
+  }
+  const double R[2][3] = {{0, 0, z1}, {rho, 0, z2}};
+  if ((s = assemble(ws, &ws->full, 2, R, 1, Av, Bv))) return s;
+  if (Llow) embed_gather(&ws->full, &ws->sub, 2, Av, Bv, ws->As, ws->Bs, Asv, Bsv);
+  if ((s = split_rhs(ws, &ws->full, &ws->one_sol, z, Av, Bv, one)) || (s = solve_system(ws, &ws->full, 2, Av, Bv, dzeta)))
+    return s;
+  if (Llow &&
+      ((s = split_rhs(ws, &ws->sub, &ws->one_sol_low, z, Asv, Bsv, one_low)) || (s = solve_system(ws, &ws->sub, 2, Asv, Bsv, dzeta_low))))
+    return s;
+  return EWDLS_SUCCESS;
 }
 
 int pair_friction_raw(ewdls_pair_workspace *ws, pair_geom geom, double z1, double z2, double rho,

@@ -11,6 +11,9 @@
  *    8/8/8, order 8 with 6 embedded, as gen/stage_self.c): Delta_par, Delta_perp, the
  *    quadrature term |fine - coarse| and the truncation term |coarse(8) - coarse(6)| of the
  *    stored estimate, and the largest rule weight (the far shell's s^3).
+ * Both with the integrand formed two ways: "direct", the neighbour's part dmu11 of the
+ * solver (solver v5, docs/derivations/pair.md §10, what gen/stage_self.c integrates), and
+ * "difference", mu11 - f(gap) (what it integrated before v5).
  * Run against two libraries (LD_LIBRARY_PATH or a second build) to compare solvers.
  */
 #include <math.h>
@@ -24,8 +27,9 @@
 /* OpenBLAS, when it is the CBLAS: one BLAS thread, as in ewdls-gen (gen/main.c). */
 extern void openblas_set_num_threads(int) __attribute__((weak));
 
-/* Delta_par, Delta_perp of rule rl at order 8 (low = 0) or at the embedded order 6 (low = 1). */
-static int reduce(ewdls_pair_workspace *ws, const ewdls_self_rule *rl, int low, double fpa, double fpe,
+/* Delta_par, Delta_perp of rule rl at order 8 (low = 0) or at the embedded order 6 (low = 1),
+ * from dmu11 (direct = 1) or from mu11 - f (direct = 0). */
+static int reduce(ewdls_pair_workspace *ws, const ewdls_self_rule *rl, int low, int direct, double fpa, double fpe,
                   double *dpar, double *dperp, double *wmax) {
   double *g = malloc(2 * rl->n * sizeof *g);
   if (!g) return 1;
@@ -37,8 +41,10 @@ static int reduce(ewdls_pair_workspace *ws, const ewdls_self_rule *rl, int low, 
       return 1;
     }
     const ewdls_pair_result *p = low ? &rl6 : &r;
-    g[j] = 0.5 * (p->mu11[0][0] + p->mu11[1][1]) - fpa; /* the integrands of gen/stage_self.c */
-    g[rl->n + j] = p->mu11[2][2] - fpe;
+    const double(*m)[3] = direct ? p->dmu11 : p->mu11;
+    const double fa = direct ? 0.0 : fpa, fe = direct ? 0.0 : fpe;
+    g[j] = 0.5 * (m[0][0] + m[1][1]) - fa; /* the integrands of gen/stage_self.c */
+    g[rl->n + j] = m[2][2] - fe;
     if (fabs(rl->w[j]) > *wmax) *wmax = fabs(rl->w[j]);
   }
   ewdls_self_reduce(rl, g, g + rl->n, dpar, dperp);
@@ -52,11 +58,11 @@ int main(void) {
   ewdls_pair_workspace *ws = NULL;
   if (ewdls_pair_workspace_alloc(8, &ws)) return 1;
   printf("order step mu11(8) - mu11(6) of the sphere at z1 = %g, neighbour at random positions\n", z1);
-  printf("%14s %6s %14s %14s\n", "s band", "n", "mean |xx|", "mean |zz|");
+  printf("%14s %6s %14s %14s %14s %14s\n", "s band", "n", "direct |xx|", "direct |zz|", "diff. |xx|", "diff. |zz|");
   const double smax[3] = {100.0, 400.0, 1500.0};
   for (int b = 0; b < 3; b++) {
     srand(7);
-    double sx = 0.0, sz = 0.0;
+    double sx = 0.0, sz = 0.0, dx = 0.0, dz = 0.0;
     int n = 0;
     for (int i = 0; i < 400; i++) {
       const double z2 = 1.0 + (z1 + smax[b]) * rand() / RAND_MAX, rho = smax[b] * rand() / RAND_MAX;
@@ -66,11 +72,15 @@ int main(void) {
       const int swap = z2 < z1; /* the solver wants z1 <= z2: sphere 1 is then the other one */
       if (ewdls_pair_mobility_embedded(ws, swap ? z2 : z1, swap ? z1 : z2, rho, NULL, 6, &r, &r6)) return 1;
       const double(*a)[3] = swap ? r.mu22 : r.mu11, (*c)[3] = swap ? r6.mu22 : r6.mu11;
+      const double(*da)[3] = swap ? r.dmu22 : r.dmu11, (*dc)[3] = swap ? r6.dmu22 : r6.dmu11;
       sx += fabs(a[0][0] - c[0][0]);
       sz += fabs(a[2][2] - c[2][2]);
+      dx += fabs(da[0][0] - dc[0][0]);
+      dz += fabs(da[2][2] - dc[2][2]);
       n++;
     }
-    printf("   [%4.0f, %4.0f] %6d %14.3e %14.3e\n", 0.3 * smax[b], smax[b], n, sx / n, sz / n);
+    printf("   [%4.0f, %4.0f] %6d %14.3e %14.3e %14.3e %14.3e\n", 0.3 * smax[b], smax[b], n, dx / n, dz / n, sx / n,
+           sz / n);
   }
   const double gap = z1 - 1.0;
   ewdls_self_rule_size fine = {12, 12, 12}, coarse = {8, 8, 8}; /* the standard preset, gen/stage_self.c */
@@ -79,15 +89,21 @@ int main(void) {
   if (ewdls_self_rule_alloc(z1, &fine, &rf) || ewdls_self_rule_alloc(z1, &coarse, &rc) ||
       ewdls_wall_fpar_gap(gap, &fpa) || ewdls_wall_fperp_gap(gap, &fpe))
     return 1;
-  double f[2], c8[2], c6[2], w1, w2, w3;
-  if (reduce(ws, rf, 0, fpa.val, fpe.val, &f[0], &f[1], &w1) || reduce(ws, rc, 0, fpa.val, fpe.val, &c8[0], &c8[1], &w2) ||
-      reduce(ws, rc, 1, fpa.val, fpe.val, &c6[0], &c6[1], &w3))
-    return 1;
-  printf("\nself part at gap %g (standard rules: %zu fine, %zu coarse nodes; largest weight %.2e)\n", gap, rf->n, rc->n,
-         fmax(w1, w2));
-  printf("%6s %18s %12s %12s\n", "", "Delta (fine, L=8)", "|fine-coarse|", "|c8-c6|");
-  printf("%6s %18.10f %12.2e %12.2e\n", "par", f[0], fabs(f[0] - c8[0]), fabs(c8[0] - c6[0]));
-  printf("%6s %18.10f %12.2e %12.2e\n", "perp", f[1], fabs(f[1] - c8[1]), fabs(c8[1] - c6[1]));
+  printf("\nself part at gap %g (standard rules: %zu fine, %zu coarse nodes)\n", gap, rf->n, rc->n);
+  printf("%12s %6s %18s %12s %12s\n", "integrand", "", "Delta (fine, L=8)", "|fine-coarse|", "|c8-c6|");
+  double wmax = 0.0;
+  for (int direct = 1; direct >= 0; direct--) {
+    double f[2], c8[2], c6[2], w1, w2, w3;
+    if (reduce(ws, rf, 0, direct, fpa.val, fpe.val, &f[0], &f[1], &w1) ||
+        reduce(ws, rc, 0, direct, fpa.val, fpe.val, &c8[0], &c8[1], &w2) ||
+        reduce(ws, rc, 1, direct, fpa.val, fpe.val, &c6[0], &c6[1], &w3))
+      return 1;
+    wmax = fmax(w1, w2);
+    const char *name = direct ? "direct" : "difference";
+    printf("%12s %6s %18.10f %12.2e %12.2e\n", name, "par", f[0], fabs(f[0] - c8[0]), fabs(c8[0] - c6[0]));
+    printf("%12s %6s %18.10f %12.2e %12.2e\n", name, "perp", f[1], fabs(f[1] - c8[1]), fabs(c8[1] - c6[1]));
+  }
+  printf("largest rule weight %.2e\n", wmax);
   ewdls_self_rule_free(rf);
   ewdls_self_rule_free(rc);
   ewdls_pair_workspace_free(ws);
