@@ -493,37 +493,37 @@ static int dense_solve(size_t *perm, gsl_matrix *A, gsl_matrix *B, int L) {
 }
 
 /* The friction (units 6 pi eta a^k) from the solved coefficients x (rows: nsph sphere blocks
- * of ix->ns[sec] unknowns; column a: motion sector_motion[sec][a % 3] of sphere a / 3, the
- * columns a0 .. a0 + ncol - 1 present, row-major with tda): the rows of zeta of the forces and
- * torques of sector sec, columns 6 (a / 3) + motion. */
-static void extract_friction(const pair_index *ix, int sec, int nsph, const double *x, size_t tda, int a0, int ncol,
+ * of ix->ns[sec] unknowns; column a < ncol: motion sector_motion[sec][a % 3] of sphere a / 3,
+ * row-major with tda): the rows of zeta of the forces and torques of sector sec, columns
+ * 6 (a / 3) + motion. */
+static void extract_friction(const pair_index *ix, int sec, int nsph, const double *x, size_t tda, int ncol,
                              double zeta[12][12]) {
   const int ns = ix->ns[sec];
   const double k = sqrt(3.0 / (4.0 * M_PI)), f6 = 1.0 / (6.0 * M_PI);
   for (int j = 0; j < nsph; j++)
-      for (int a = a0; a < a0 + ncol; a++) {
-        const int gcol = 6 * (a / 3) + sector_motion[sec][a % 3];
-        const size_t o = (size_t)j * ns, ca = (size_t)(a - a0);
-#define COEF(t, cs, n, m) x[(o + pair_index_get(ix, sec, (t), (n), (m))) * tda + ca]
-        double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
-        if (sec == 0) {
-          const double q10 = 3.0 * COEF(PAIR_X, 0, 1, 0) + COEF(PAIR_Y, 0, 1, 0);
-          const double q11 = 3.0 * COEF(PAIR_X, 0, 1, 1) + COEF(PAIR_Y, 0, 1, 1);
-          F[0] = 2.0 * M_PI * k * q11;
-          F[2] = -2.0 * M_PI * k * q10;
-          T[1] = 4.0 * M_PI * k * COEF(PAIR_Z, 1, 1, 1);
-        } else {
-          const double q11 = 3.0 * COEF(PAIR_X, 1, 1, 1) + COEF(PAIR_Y, 1, 1, 1);
-          F[1] = 2.0 * M_PI * k * q11;
-          T[0] = 4.0 * M_PI * k * COEF(PAIR_Z, 0, 1, 1);
-          T[2] = -4.0 * M_PI * k * COEF(PAIR_Z, 0, 1, 0);
-        }
-#undef COEF
-        for (int c = 0; c < 3; c++) {
-          zeta[6 * j + c][gcol] = -F[c] * f6;
-          zeta[6 * j + 3 + c][gcol] = -T[c] * f6;
-        }
+    for (int a = 0; a < ncol; a++) {
+      const int gcol = 6 * (a / 3) + sector_motion[sec][a % 3];
+      const size_t o = (size_t)j * ns;
+#define COEF(t, cs, n, m) x[(o + pair_index_get(ix, sec, (t), (n), (m))) * tda + a]
+      double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+      if (sec == 0) {
+        const double q10 = 3.0 * COEF(PAIR_X, 0, 1, 0) + COEF(PAIR_Y, 0, 1, 0);
+        const double q11 = 3.0 * COEF(PAIR_X, 0, 1, 1) + COEF(PAIR_Y, 0, 1, 1);
+        F[0] = 2.0 * M_PI * k * q11;
+        F[2] = -2.0 * M_PI * k * q10;
+        T[1] = 4.0 * M_PI * k * COEF(PAIR_Z, 1, 1, 1);
+      } else {
+        const double q11 = 3.0 * COEF(PAIR_X, 1, 1, 1) + COEF(PAIR_Y, 1, 1, 1);
+        F[1] = 2.0 * M_PI * k * q11;
+        T[0] = 4.0 * M_PI * k * COEF(PAIR_Z, 0, 1, 1);
+        T[2] = -4.0 * M_PI * k * COEF(PAIR_Z, 0, 1, 0);
       }
+#undef COEF
+      for (int c = 0; c < 3; c++) {
+        zeta[6 * j + c][gcol] = -F[c] * f6;
+        zeta[6 * j + 3 + c][gcol] = -T[c] * f6;
+      }
+    }
 }
 
 /* Solve (I + K) c = b by LU and extract the friction (units 6 pi eta a^k). */
@@ -534,7 +534,7 @@ static int solve_system(ewdls_pair_workspace *ws, const pair_index *ix, int nsph
     gsl_matrix *A = &Av[sec].matrix, *B = &Bv[sec].matrix;
     int st = dense_solve(ws->perm[sec]->data, A, B, ix->L);
     if (st) return st;
-    extract_friction(ix, sec, nsph, B->data, B->tda, 0, 3 * nsph, zeta);
+    extract_friction(ix, sec, nsph, B->data, B->tda, 3 * nsph, zeta);
   }
   return EWDLS_SUCCESS;
 }
@@ -713,7 +713,7 @@ static int split_rhs(ewdls_pair_workspace *ws, const pair_index *ix, pair_hcache
       if (one) {
         double blk[12][12];
         memset(blk, 0, sizeof blk);
-        extract_friction(ix, sec, 1, x, 3, 0, 3, blk);
+        extract_friction(ix, sec, 1, x, 3, 3, blk);
         for (int r = 0; r < 6; r++)
           for (int q = 0; q < 6; q++) one[6 * j + r][6 * j + q] += blk[r][q];
       }
