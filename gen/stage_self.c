@@ -47,18 +47,35 @@ double *stage_self_gaps(const stage_self_preset *p) {
   return g;
 }
 
-/* The three results of one height: fine rule at the preset's order (the value), coarse
- * rule at the same order (quadrature error) and, embedded in the same solves, at order
- * - 2 (truncation error).  Two rules, so two sets of samples. */
-#define NRULE 3
+/* The four results of one height: the fine rule at the preset's order L (the value); the
+ * coarse rule at L (quadrature error |fine - coarse|); embedded in the same solves, at L - 2;
+ * and the coarse rule at L' = L + ORDER_CHECK by separate solves.  Delta converges in L only
+ * algebraically (the near-contact configurations: sphere 2 touching sphere 1, or both spheres
+ * and the wall; the corrected near-contact pair's error falls like L^-2.6 over L = 8 .. 16,
+ * docs/hydrodynamics.md "Convergence and cost"), so no single step contains the error of L:
+ * at the standard order 8 the step to 6 was 2.3x below |Delta(8) - Delta(16)| at gap 0.036, the
+ * step to 12 1.26x below it at gap 0.26 (build/bench/bench_self_floor GAP, docs/accuracy.md
+ * §5).  With e(L) ~ A L^-p and p >= P_MIN, |e(L)| <= |Delta(L) - Delta(L')| / (1 - (L/L')^P_MIN);
+ * the embedded step is added for the non-monotone cases (at gap 1, Delta(12) lies farther from
+ * Delta(16) than Delta(8) does).  Sets of samples: fine at L, coarse at L with L - 2 embedded,
+ * coarse at L'. */
+#define NRULE 4
 #define NSET 2
+#define NSAMPLESET 3
+#define ORDER_CHECK 4
+/* Slowest algebraic rate assumed: the steps of Delta at gap 5.08 (L = 8 -> 10, 12, 16) fit
+ * p = 3, at gap 0.036 p ~ 6, the near-contact pair p = 2.6 (same references). */
+#define P_MIN 2.0
 
 int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *ctx, double *dpar, double *dperp,
                    double *epar, double *eperp, int *complete) {
   const size_t ng = p->ngap;
   ewdls_self_rule **rules = calloc(ng * NSET, sizeof *rules);
   const ewdls_self_rule_size *size[NSET] = {&p->fine, &p->coarse};
-  const int order_low[NSET] = {0, p->order - 2};
+  /* per sample set: its rule (0 fine, 1 coarse), order and embedded lower order */
+  const int set_rule[NSAMPLESET] = {0, 1, 1};
+  const int set_order[NSAMPLESET] = {p->order, p->order, p->order + ORDER_CHECK};
+  const int set_low[NSAMPLESET] = {0, p->order - 2, 0};
   ewdls_cache_key *keys = NULL;
   ewdls_cache_value *val = NULL;
   double *g = NULL;
@@ -67,13 +84,14 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
   size_t n = 0, gmax = 0;
   gen_step st;
   gen_step_begin(&st);
-  for (size_t i = 0; i < ng && !s; i++)
+  for (size_t i = 0; i < ng && !s; i++) {
     for (int r = 0; r < NSET; r++) {
       if ((s = ewdls_self_rule_alloc(1.0 + gaps[i], size[r], &rules[i * NSET + r]))) break;
       const ewdls_self_rule *rl = rules[i * NSET + r];
-      n += rl->n;
       if (rl->n > gmax) gmax = rl->n;
     }
+    for (int k = 0; k < NSAMPLESET && !s; k++) n += rules[i * NSET + set_rule[k]]->n;
+  }
   if (!s) {
     keys = calloc(n ? n : 1, sizeof *keys);
     val = malloc(n * sizeof *val);
@@ -81,10 +99,11 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
     if (!keys || !val || !g) s = ewdls_status_set(EWDLS_ENOMEM, "out of memory (%zu samples)", n);
   }
   size_t m = 0;
-  for (size_t i = 0; i < ng * NSET && !s; i++) {
-    const ewdls_self_rule *rl = rules[i];
-    for (size_t j = 0; j < rl->n; j++, m++) keys[m] = samples_key(rl->z1, rl->z2[j], rl->rho[j], p->order, order_low[i % NSET]);
-  }
+  for (size_t i = 0; i < ng && !s; i++)
+    for (int k = 0; k < NSAMPLESET; k++) {
+      const ewdls_self_rule *rl = rules[i * NSET + set_rule[k]];
+      for (size_t j = 0; j < rl->n; j++, m++) keys[m] = samples_key(rl->z1, rl->z2[j], rl->rho[j], set_order[k], set_low[k]);
+    }
   if (!s) gen_step_end(&st, NULL, "self part: rules");
   if (!s) s = samples_run(ctx, "self part", n, keys, val, complete);
   gen_step_begin(&st);
@@ -92,10 +111,12 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
   for (size_t i = 0; i < ng && !s && *complete; i++) {
     double a[NRULE][2];
     const ewdls_self_rule *fine = rules[i * NSET], *coarse = rules[i * NSET + 1];
+    /* result r: 0 fine at L, 1 coarse at L, 2 coarse at L - 2 (embedded in the samples of 1),
+     * 3 coarse at L + 4; offsets of their samples from m */
+    const size_t off[NRULE] = {0, fine->n, fine->n, fine->n + coarse->n};
     for (int r = 0; r < NRULE; r++) {
-      /* results 1 and 2 come from the same (coarse) samples, at order L and embedded */
       const ewdls_self_rule *rl = r ? coarse : fine;
-      const ewdls_cache_value *v = val + m + (r ? fine->n : 0);
+      const ewdls_cache_value *v = val + m + off[r];
       /* Azimuthal average of the lab-frame xx component: (xx + yy)/2 of the frame
        * with sphere 2 on the x axis (docs/derivations/self-part.md).  The integrand
        * mu11 - f(gap) is the solver's dmu11, computed directly (docs/derivations/pair.md
@@ -108,13 +129,14 @@ int stage_self_run(const stage_self_preset *p, const double *gaps, samples_ctx *
       }
       ewdls_self_reduce(rl, g, g + rl->n, &a[r][0], &a[r][1]);
     }
-    m += fine->n + coarse->n;
+    m += fine->n + 2 * coarse->n;
     dpar[i] = a[0][0];
     dperp[i] = a[0][1];
-    /* Quadrature error ~ fine - coarse (an overestimate for a converging rule), plus
-     * the multipole truncation error ~ order - (order - 2) (also an overestimate). */
-    epar[i] = fabs(a[0][0] - a[1][0]) + fabs(a[1][0] - a[2][0]);
-    eperp[i] = fabs(a[0][1] - a[1][1]) + fabs(a[1][1] - a[2][1]);
+    /* Quadrature error ~ fine - coarse (an overestimate for a converging rule), plus the
+     * multipole truncation error bounded from the steps to L - 2 and to L' (above). */
+    const double tail = 1.0 / (1.0 - pow((double)p->order / (double)(p->order + ORDER_CHECK), P_MIN));
+    epar[i] = fabs(a[0][0] - a[1][0]) + fabs(a[1][0] - a[2][0]) + tail * fabs(a[1][0] - a[3][0]);
+    eperp[i] = fabs(a[0][1] - a[1][1]) + fabs(a[1][1] - a[2][1]) + tail * fabs(a[1][1] - a[3][1]);
   }
   if (!s && *complete) gen_step_end(&st, NULL, "self part: Delta sums");
   for (size_t i = 0; i < ng * NSET; i++) ewdls_self_rule_free(rules[i]);

@@ -8,7 +8,8 @@
 #include "samples.h"
 
 /* One accuracy preset (docs/accuracy.md): multipole order and quadrature sizes; the
- * error estimate compares with the coarse rule at the same order and at order - 2. */
+ * error estimate compares with the coarse rule at the same order (quadrature), at order - 2
+ * and at order + 4 (truncation; gen/stage_self.c). */
 typedef struct {
   const char *name;
   int order;

@@ -11,7 +11,10 @@
  *    8/8/8, order 8 with 6 embedded, as gen/stage_self.c): Delta_par, Delta_perp, the
  *    quadrature term |fine - coarse| and the truncation term |coarse(8) - coarse(6)| of the
  *    stored estimate, and the largest rule weight (the far shell's s^3).
- * Both with the integrand formed two ways: "direct", the neighbour's part dmu11 of the
+ * 3. On the coarse rule: the embedded order step |c8 - c6| of the estimate, the step to a
+ *    separate order-6 solve (the estimator of solver v2) and the differences to separate
+ *    orders 10, 12, 16 (the actual truncation error of order 8).
+ * Parts 1 and 2 with the integrand formed two ways: "direct", the neighbour's part dmu11 of the
  * solver (solver v5, docs/derivations/pair.md §10, what gen/stage_self.c integrates), and
  * "difference", mu11 - f(gap) (what it integrated before v5).
  * Run against two libraries (LD_LIBRARY_PATH or a second build) to compare solvers.
@@ -52,8 +55,28 @@ static int reduce(ewdls_pair_workspace *ws, const ewdls_self_rule *rl, int low, 
   return 0;
 }
 
-int main(void) {
+/* Delta_par, Delta_perp of rule rl from dmu11 of separate solves with workspace w (its order). */
+static int reduce_separate(ewdls_pair_workspace *w, const ewdls_self_rule *rl, double *dpar, double *dperp) {
+  double *g = malloc(2 * rl->n * sizeof *g);
+  if (!g) return 1;
+  for (size_t j = 0; j < rl->n; j++) {
+    ewdls_pair_result r;
+    if (ewdls_pair_mobility(w, rl->z1, rl->z2[j], rl->rho[j], NULL, &r)) {
+      free(g);
+      return 1;
+    }
+    g[j] = 0.5 * (r.dmu11[0][0] + r.dmu11[1][1]);
+    g[rl->n + j] = r.dmu11[2][2];
+  }
+  ewdls_self_reduce(rl, g, g + rl->n, dpar, dperp);
+  free(g);
+  return 0;
+}
+
+int main(int argc, char **argv) {
   if (openblas_set_num_threads) openblas_set_num_threads(1);
+  /* optional argument: the gap of part 2 (default 200; part 1 always at z1 = 201) */
+  const double gap2 = argc > 1 ? atof(argv[1]) : 200.0;
   const double z1 = 201.0;
   ewdls_pair_workspace *ws = NULL;
   if (ewdls_pair_workspace_alloc(8, &ws)) return 1;
@@ -82,11 +105,11 @@ int main(void) {
     printf("   [%4.0f, %4.0f] %6d %14.3e %14.3e %14.3e %14.3e\n", 0.3 * smax[b], smax[b], n, dx / n, dz / n, sx / n,
            sz / n);
   }
-  const double gap = z1 - 1.0;
+  const double gap = gap2, z1s = 1.0 + gap2;
   ewdls_self_rule_size fine = {12, 12, 12}, coarse = {8, 8, 8}; /* the standard preset, gen/stage_self.c */
   ewdls_self_rule *rf = NULL, *rc = NULL;
   ewdls_result fpa, fpe;
-  if (ewdls_self_rule_alloc(z1, &fine, &rf) || ewdls_self_rule_alloc(z1, &coarse, &rc) ||
+  if (ewdls_self_rule_alloc(z1s, &fine, &rf) || ewdls_self_rule_alloc(z1s, &coarse, &rc) ||
       ewdls_wall_fpar_gap(gap, &fpa) || ewdls_wall_fperp_gap(gap, &fpe))
     return 1;
   printf("\nself part at gap %g (standard rules: %zu fine, %zu coarse nodes)\n", gap, rf->n, rc->n);
@@ -104,6 +127,24 @@ int main(void) {
     printf("%12s %6s %18.10f %12.2e %12.2e\n", name, "perp", f[1], fabs(f[1] - c8[1]), fabs(c8[1] - c6[1]));
   }
   printf("largest rule weight %.2e\n", wmax);
+  /* 3. The truncation term against separate solves on the coarse rule: the embedded order 6
+   * (the generator's estimate), a separate order-6 solve on its own grid (the estimator before
+   * solver v3), and the actual error of order 8 against separate orders 10, 12, 16. */
+  {
+    double c8[2], c6[2], w3;
+    if (reduce_separate(ws, rc, &c8[0], &c8[1]) || reduce(ws, rc, 1, 1, 0.0, 0.0, &c6[0], &c6[1], &w3)) return 1;
+    const int ord[4] = {6, 10, 12, 16};
+    double so[4][2];
+    for (int k = 0; k < 4; k++) {
+      ewdls_pair_workspace *w = NULL;
+      if (ewdls_pair_workspace_alloc(ord[k], &w) || reduce_separate(w, rc, &so[k][0], &so[k][1])) return 1;
+      ewdls_pair_workspace_free(w);
+    }
+    printf("\ncoarse rule, |Delta(8) - Delta(L)|: %10s %10s %10s %10s %10s\n", "L=6 emb", "L=6", "L=10", "L=12", "L=16");
+    for (int c = 0; c < 2; c++)
+      printf("%35s %10.2e %10.2e %10.2e %10.2e %10.2e\n", c ? "perp" : "par", fabs(c8[c] - c6[c]), fabs(c8[c] - so[0][c]),
+             fabs(c8[c] - so[1][c]), fabs(c8[c] - so[2][c]), fabs(c8[c] - so[3][c]));
+  }
   ewdls_self_rule_free(rf);
   ewdls_self_rule_free(rc);
   ewdls_pair_workspace_free(ws);
