@@ -206,20 +206,6 @@ void ewdls_pair_options_default(ewdls_pair_options *opts) {
   opts->wall = 1;
 }
 
-/* Write the three (m = 0) or six real columns of mode (n, m) with field U (complex
- * velocities of the pressure, potential and rotlet modes, pair_mode_velocity) at
- * node q: column X, Y, Z of the real part, then of the imaginary part. */
-static void put_mode(ewdls_pair_workspace *ws, int q, double complex U[3][3], double s, const double w[5],
-                     int ncol) {
-  double complex c[3][3];
-  pair_mode_columns((const double complex(*)[3])U, s, w, c);
-  for (int col = 0; col < ncol; col++) {
-    double v[3];
-    for (int k = 0; k < 3; k++) v[k] = col < 3 ? creal(c[col][k]) : cimag(c[col - 3][k]);
-    pair_put_node(ws, col, q, v);
-  }
-}
-
 /* Project the ncol columns now in ws->fin and add them to the sector matrices Am as the
  * columns of source sphere src, harmonic (n, m), rows of target sphere tgt. */
 static void project_add(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am, int src, int tgt,
@@ -283,32 +269,79 @@ static void mirror_node(ewdls_pair_workspace *ws, int ncol, int i, int k) {
   }
 }
 
+/* (-i c) z for real c, written out: the product C forms for the constant -c I, whose real
+ * part 0 adds only signed zeros (0 * a), without the NaN test and library call of a general
+ * complex product. */
+static inline double complex mul_minus_i(double c, double complex z) {
+  return CMPLX(c * cimag(z), -c * creal(z));
+}
+
+/* The Lorentz images of the three modes on Theta_n^m at one node (0 <= m <= n <= L): the
+ * arithmetic of pair_mode_image (pair_field.c: pair_mode_velocity at dbar, grad Theta_n^m,
+ * grad Theta_{n+1}^m), operation for operation, with the table entries read directly (every
+ * one exists: n + 2 <= nmax, m + 1 <= n + 1; Theta_{n'}^{-1} = -conj Theta_{n'}^1), the
+ * gradient of Theta_n^m, which pair_mode_image evaluates twice, once, and r2, the Lamb
+ * alpha_n, beta_n hoisted by the caller. */
+static void image_fields(const double complex *T, const double d[3], double r2, double height, int n, int m,
+                         double al, double be, double complex u[3][3]) {
+  const double complex *T1 = T + (n + 1) * (n + 2) / 2, *T2 = T + (n + 2) * (n + 3) / 2;
+  const double complex t = T[n * (n + 1) / 2 + m], t1 = T1[m];
+  const double complex dn = m > 0 ? T1[m - 1] : -conj(T1[1]), dn1 = m > 0 ? T2[m - 1] : -conj(T2[1]);
+  const double complex g[3] = {0.5 * (T1[m + 1] - dn), mul_minus_i(0.5, T1[m + 1] + dn), -t1};
+  const double complex g1[3] = {0.5 * (T2[m + 1] - dn1), mul_minus_i(0.5, T2[m + 1] + dn1), -T2[m]};
+  const double complex rot[3] = {g[1] * d[2] - g[2] * d[1], g[2] * d[0] - g[0] * d[2], g[0] * d[1] - g[1] * d[0]};
+  const double h2 = 2.0 * height, hh = height * height;
+  for (int k = 0; k < 3; k++) {
+    const double s = k == 2 ? -1.0 : 1.0;
+    const double complex ub0 = al * r2 * g[k] + be * d[k] * t;
+    double complex gz = al * (-2.0 * d[k] * t1 - r2 * g1[k]) + be * d[2] * g[k];
+    if (k == 2) gz += be * t;
+    u[0][k] = -ub0 + s * (h2 * gz + hh * g[k]);
+    u[1][k] = -g[k] + s * h2 * (-g1[k]);
+    u[2][k] = -rot[k] + s * h2 * mul_minus_i((double)m, g[k]);
+  }
+}
+
 /* Add the wall image of every mode of source sphere src (at Rs), projected on the nodes of
  * target sphere tgt (at Rt), to the sector matrices Am.  Both centres on y = 0.  (The direct
- * blocks come from the axial frame, pair_axial.c; the image has no such symmetry.) */
+ * blocks come from the axial frame, pair_axial.c; the image has no such symmetry.)  Each
+ * node's columns are those of pair_mode_columns in the spherical components of
+ * pair_put_node, with the same arithmetic. */
 static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am, const double *Rs,
                             const double *Rt, int src, int tgt, double *coefbuf) {
-  const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1), nph = ws->nph;
+  const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1), nth = ws->nth, nph = ws->nph;
+  const size_t stride = (size_t)nth * nph;
   fill_image_tables(ws, Rs, Rt);
   double *cp[PAIR_BATCH];
   for (int c = 0; c < PAIR_BATCH; c++) cp[c] = coefbuf + (size_t)c * ncoef;
   for (int n = 1; n <= L; n++) {
     double w[5];
     pair_lamb_weights(n, &w[0], &w[1], &w[2], &w[3], &w[4]);
+    /* alpha_n, beta_n of pair_field.c's lamb_alpha_beta */
+    const double nn = n, dal = nn * (2.0 * nn - 1.0), al = -(nn - 2.0) / (2.0 * dal), be = (nn + 1.0) / dal;
     for (int m = 0; m <= n && m <= mmax; m++) {
       const double s = ws->snm[n * (n + 1) / 2 + m];
       const int ncol = m == 0 ? 3 : 6;
-      for (int q = 0; q < ws->nnode; q++) {
-        const int k = q % nph;
-        if (!half_node(ws, q)) continue;
-        const double *e = ws->er + 3 * q;
-        const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
-        const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
-        double complex U[3][3];
-        pair_mode_image(ws->tab_i + (size_t)q * ws->ntab, ws->nmax, d, x[2], n, m, U);
-        put_mode(ws, q, U, s, w, ncol);
-        if (k > 0 && k < nph / 2) mirror_node(ws, ncol, q / nph, k);
-      }
+      for (int i = 0; i < nth; i++)
+        for (int k = 0; k <= nph / 2; k++) {
+          const int q = i * nph + k;
+          const double *e = ws->er + 3 * q, *et = ws->et + 3 * q, *ep = ws->ep + 3 * q;
+          const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
+          const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
+          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          double complex U[3][3], c[3][3];
+          image_fields(ws->tab_i + (size_t)q * ws->ntab, d, r2, x[2], n, m, al, be, U);
+          pair_mode_columns((const double complex(*)[3])U, s, w, c);
+          double *f = ws->fin + (size_t)i * nph + k;
+          for (int col = 0; col < ncol; col++, f += 3 * stride) {
+            double v[3];
+            for (int j = 0; j < 3; j++) v[j] = col < 3 ? creal(c[col][j]) : cimag(c[col - 3][j]);
+            f[0] = v[0] * e[0] + v[1] * e[1] + v[2] * e[2];
+            f[stride] = v[0] * et[0] + v[1] * et[1] + v[2] * et[2];
+            f[2 * stride] = v[0] * ep[0] + v[1] * ep[1] + v[2] * ep[2];
+          }
+          if (k > 0 && k < nph / 2) mirror_node(ws, ncol, i, k);
+        }
       project_add(ws, ix, Am, src, tgt, n, m, ncol, cp);
     }
   }
