@@ -99,6 +99,7 @@ struct ewdls_pair_workspace {
   double *fin;
   fftw_complex *fout;
   fftw_plan plan;
+  fftw_plan plan_half;     /* the same transform of the batch's first half (3 columns: m = 0 images) */
   double complex *tab_d, *tab_i; /* solid-harmonic tables at the nodes: direct, image */
   pair_index full, axi;
   /* The embedded lower order (pair_friction_embedded): Llow (0: none prepared), the

@@ -54,7 +54,8 @@ void pair_grid_free(ewdls_pair_workspace *ws) {
   free(ws->mPs);
   free(ws->snm);
   if (ws->plan) fftw_destroy_plan(ws->plan);
-  ws->plan = NULL;
+  if (ws->plan_half) fftw_destroy_plan(ws->plan_half);
+  ws->plan = ws->plan_half = NULL;
   if (ws->fin) fftw_free(ws->fin);
   if (ws->fout) fftw_free(ws->fout);
   ws->fin = NULL;
@@ -148,14 +149,19 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   int len = nph;
   ws->plan = fftw_plan_many_dft_r2c(1, &len, ws->batch * 3 * nth_, ws->fin, NULL, 1, nph, ws->fout,
                                     NULL, 1, nph / 2 + 1, FFTW_ESTIMATE);
-  if (!ws->plan) return ewdls_status_set(EWDLS_EFAILED, "pair workspace: FFTW planning failed");
+  /* the m = 0 wall images have 3 columns, half the batch: their rings only, instead of
+   * transforming the unused half (bitwise the same coefficients: the friction at L = 4, 8, 12
+   * is unchanged to the last bit, %a) */
+  ws->plan_half = fftw_plan_many_dft_r2c(1, &len, ws->batch / 2 * 3 * nth_, ws->fin, NULL, 1, nph, ws->fout,
+                                         NULL, 1, nph / 2 + 1, FFTW_ESTIMATE);
+  if (!ws->plan || !ws->plan_half) return ewdls_status_set(EWDLS_EFAILED, "pair workspace: FFTW planning failed");
   return EWDLS_SUCCESS;
 }
 
 void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
   const int L = ws->L, nth = ws->nth, nph = ws->nph, nf = nph / 2 + 1;
   if (mmax > L) mmax = L;
-  fftw_execute(ws->plan);
+  fftw_execute(2 * ncol <= ws->batch ? ws->plan_half : ws->plan);
   const double sc = 2.0 * M_PI / nph;
   /* nth <= 4 L + 16 <= 176 (pair_workspace_alloc_grid) */
   double buf[6 * 192];
