@@ -100,6 +100,9 @@ struct ewdls_pair_workspace {
   fftw_complex *fout;
   fftw_plan plan;
   fftw_plan plan_half;     /* the same transform of the batch's first half (3 columns: m = 0 images) */
+  /* The ring sums of pair_project_half: [(0 cos, 1 sin) * (nph/2 + 1) + k] * width + m, width
+   * L + 1 padded to a multiple of 4 (pair_transform.c) */
+  double *dft;
   double complex *tab_d, *tab_i; /* solid-harmonic tables at the nodes: direct, image */
   pair_index full, axi;
   /* The embedded lower order (pair_friction_embedded): Llow (0: none prepared), the
@@ -189,6 +192,11 @@ void pair_grid_free(ewdls_pair_workspace *ws);
  * sec NULL: all entries; else only the entries of mirror sector sec[col] (the others
  * are set to zero). */
 void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec);
+/* pair_project for fields of known mirror parity (y -> -y, pair_solve.c mirror_node) given at
+ * the half nodes phi_k, k <= nph/2, of each ring only: column col of mirror sector sec[col]
+ * has r and theta components even and phi odd in phi (sector 0), or the reverse (sector 1).
+ * Only the entries of sector sec[col] are computed (the others set to zero); sec non-NULL. */
+void pair_project_half(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec);
 /* Index of (t, cs, n, m) in a coef array of pair_project. */
 static inline int pair_cidx(int L, int t, int cs, int n, int m) {
   return ((t * 2 + cs) * (L + 1) + n) * (L + 1) + m;

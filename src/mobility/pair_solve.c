@@ -212,7 +212,10 @@ static void project_add(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matr
                         int n, int m, int ncol, double *const *cp) {
   const int L = ws->L, mmax = ix->mmax;
   static const int colsec[6] = {0, 0, 1, 1, 1, 0}; /* pair_sector(c % 3, c / 3) */
-  pair_project(ws, ncol, mmax, cp, ws->check_leak ? NULL : colsec);
+  if (ws->check_leak)
+    pair_project(ws, ncol, mmax, cp, NULL);
+  else
+    pair_project_half(ws, ncol, mmax, cp, colsec);
   for (int c = 0; c < ncol; c++) {
     const int t = c % 3, cs = c / 3, sec = pair_sector(t, cs);
     const int ns = ix->ns[sec];
@@ -340,7 +343,7 @@ static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_
             f[stride] = v[0] * et[0] + v[1] * et[1] + v[2] * et[2];
             f[2 * stride] = v[0] * ep[0] + v[1] * ep[1] + v[2] * ep[2];
           }
-          if (k > 0 && k < nph / 2) mirror_node(ws, ncol, i, k);
+          if (ws->check_leak && k > 0 && k < nph / 2) mirror_node(ws, ncol, i, k);
         }
       project_add(ws, ix, Am, src, tgt, n, m, ncol, cp);
     }

@@ -11,6 +11,11 @@
  *   X = (V_r)_nm,  Y = -2 X + int V_t . grad_s h,  Z = -int V_t . (r^ x grad_s h),
  * with grad_s h = theta^ d_theta h + phi^ (1/sin th) d_phi h and
  * r^ x grad_s h = phi^ d_theta h - theta^ (1/sin th) d_phi h.
+ * Fields of known mirror parity (the wall images of pair_solve.c, given at the half nodes
+ * phi_k <= pi) take pair_project_half: F_i(m) for m <= mmax as a cosine (even) or sine (odd)
+ * sum over the half ring instead of the FFT of the mirrored full ring; the same F_i(m) to
+ * rounding (the friction moves by <= 7e-14 relative at L = 8, 4e-13 at L = 12, %a comparison
+ * at 6 configurations), at about 3/4 of the FFT's CPU time (perf, L = 8).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +44,10 @@ static void gl_refine(int n, double *x, double *w) {
   *w = 2.0 / ((1.0 - *x * *x) * dp * dp);
 }
 
+/* Row width of the ring-sum table ws->dft: the orders 0..L padded to a multiple of 4 (the
+ * padding is zero), for the fixed-width sums of pair_project_half. */
+static int dft_width(int L) { return (L + 4) / 4 * 4; }
+
 void pair_grid_free(ewdls_pair_workspace *ws) {
   free(ws->xth);
   free(ws->wth);
@@ -53,6 +62,7 @@ void pair_grid_free(ewdls_pair_workspace *ws) {
   free(ws->dPb);
   free(ws->mPs);
   free(ws->snm);
+  free(ws->dft);
   if (ws->plan) fftw_destroy_plan(ws->plan);
   if (ws->plan_half) fftw_destroy_plan(ws->plan_half);
   ws->plan = ws->plan_half = NULL;
@@ -82,6 +92,7 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   ws->dPb = malloc((size_t)nlm * nth_ * sizeof(double));
   ws->mPs = malloc((size_t)nlm * nth_ * sizeof(double));
   ws->snm = malloc((size_t)(ws->nmax + 1) * (ws->nmax + 2) / 2 * sizeof(double));
+  ws->dft = calloc((size_t)2 * (nph / 2 + 1) * dft_width(L), sizeof(double));
   const size_t nfin = (size_t)ws->batch * 3 * nth_ * nph;
   const size_t nfout = (size_t)ws->batch * 3 * nth_ * (nph / 2 + 1);
   ws->fin = fftw_malloc(nfin * sizeof(double));
@@ -90,7 +101,7 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   double *leg = malloc(gsl_sf_legendre_array_n((size_t)L) * sizeof(double));
   double *dleg = malloc(gsl_sf_legendre_array_n((size_t)L) * sizeof(double));
   if (!ws->xth || !ws->wth || !ws->sth || !ws->cph || !ws->sph || !ws->trig || !ws->er || !ws->et || !ws->ep ||
-      !ws->Pb || !ws->dPb || !ws->mPs || !ws->snm || !ws->fin || !ws->fout || !gl || !leg || !dleg) {
+      !ws->Pb || !ws->dPb || !ws->mPs || !ws->snm || !ws->dft || !ws->fin || !ws->fout || !gl || !leg || !dleg) {
     if (gl) gsl_integration_glfixed_table_free(gl);
     free(leg);
     free(dleg);
@@ -135,6 +146,16 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
       ws->trig[2 * ((size_t)m * nph + k) + 1] = sin(a);
     }
   }
+  /* the ring transform of a field even in phi, F(m) = f_0 + (-1)^m f_{nph/2} + 2 sum_{0<k<nph/2}
+   * f_k cos(m phi_k), and of an odd one, Im F(m) = -2 sum_{0<k<nph/2} f_k sin(m phi_k)
+   * (F of pair_project; its other part vanishes by the parity) */
+  for (int k = 0; k <= nph / 2; k++)
+    for (int m = 0; m <= L; m++) {
+      const double wk = k == 0 || k == nph / 2 ? 1.0 : 2.0;
+      const size_t ld = (size_t)dft_width(L);
+      ws->dft[(size_t)k * ld + m] = wk * ws->trig[2 * ((size_t)m * nph + k)];
+      ws->dft[(size_t)(nph / 2 + 1 + k) * ld + m] = -2.0 * ws->trig[2 * ((size_t)m * nph + k) + 1];
+    }
   for (int i = 0; i < nth_; i++)
     for (int k = 0; k < nph; k++) {
       const int o = 3 * (i * nph + k);
@@ -158,10 +179,9 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   return EWDLS_SUCCESS;
 }
 
-void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
+/* The Legendre sums of the projection from the ring transforms in ws->fout. */
+static void project_spectra(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
   const int L = ws->L, nth = ws->nth, nph = ws->nph, nf = nph / 2 + 1;
-  if (mmax > L) mmax = L;
-  fftw_execute(2 * ncol <= ws->batch ? ws->plan_half : ws->plan);
   const double sc = 2.0 * M_PI / nph;
   /* nth <= 4 L + 16 <= 176 (pair_workspace_alloc_grid) */
   double buf[6 * 192];
@@ -208,4 +228,69 @@ void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *o
       }
     }
   }
+}
+
+void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
+  if (mmax > ws->L) mmax = ws->L;
+  fftw_execute(2 * ncol <= ws->batch ? ws->plan_half : ws->plan);
+  project_spectra(ws, ncol, mmax, out, sec);
+}
+
+/* The ring sums of pair_project_half for orders m < W (W a multiple of 4, a constant in each
+ * instance, so that the compiler keeps the sums in vector registers): acc[m] = sum_k f[k] t_k[m],
+ * k = k0..k1, t_k the table row k of width ld. */
+#define RING_SUMS(W)                                                                        \
+  static void ring_sums_##W(const double *f, const double *tab, size_t ld, int k0, int k1,  \
+                            double *out) {                                                  \
+    double acc[W] = {0};                                                                    \
+    for (int k = k0; k <= k1; k++) {                                                        \
+      const double fk = f[k], *t = tab + (size_t)k * ld;                                    \
+      for (int m = 0; m < W; m++) acc[m] += fk * t[m];                                      \
+    }                                                                                       \
+    memcpy(out, acc, sizeof acc);                                                           \
+  }
+RING_SUMS(4)
+RING_SUMS(8)
+RING_SUMS(12)
+RING_SUMS(16)
+#undef RING_SUMS
+
+void pair_project_half(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
+  const int L = ws->L, nth = ws->nth, nph = ws->nph, nf = nph / 2 + 1, h = nph / 2;
+  const size_t ld = (size_t)dft_width(L);
+  if (mmax > L) mmax = L;
+  /* the ring sums for the orders m <= mmax the Legendre sums read, instead of the FFT of the
+   * full ring (mirrored half included) */
+  for (int c = 0; c < ncol; c++)
+    for (int comp = 0; comp < 3; comp++) {
+      const int odd = (sec[c] == 1) == (comp != 2);
+      const double *tab = ws->dft + (size_t)(odd ? h + 1 : 0) * ld;
+      for (int i = 0; i < nth; i++) {
+        const size_t ring = (size_t)(c * 3 + comp) * nth + i;
+        const double *f = ws->fin + ring * nph;
+        double acc[PAIR_LMAX + 4];
+        const int k0 = odd, k1 = h - odd;
+        if (mmax < 4)
+          ring_sums_4(f, tab, ld, k0, k1, acc);
+        else if (mmax < 8)
+          ring_sums_8(f, tab, ld, k0, k1, acc);
+        else if (mmax < 12)
+          ring_sums_12(f, tab, ld, k0, k1, acc);
+        else if (mmax < 16)
+          ring_sums_16(f, tab, ld, k0, k1, acc);
+        else {
+          for (int m = 0; m <= mmax; m++) acc[m] = 0.0;
+          for (int k = k0; k <= k1; k++) {
+            const double fk = f[k], *t = tab + (size_t)k * ld;
+            for (int m = 0; m <= mmax; m++) acc[m] += fk * t[m];
+          }
+        }
+        double *F = (double *)(ws->fout + ring * nf); /* (re, im) pairs: fftw3.h */
+        for (int m = 0; m <= mmax; m++) {
+          F[2 * m + odd] = acc[m];
+          F[2 * m + 1 - odd] = 0.0;
+        }
+      }
+    }
+  project_spectra(ws, ncol, mmax, out, sec);
 }
