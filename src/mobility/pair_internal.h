@@ -193,9 +193,10 @@ void pair_grid_free(ewdls_pair_workspace *ws);
  * are set to zero). */
 void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec);
 /* pair_project for fields of known mirror parity (y -> -y, pair_solve.c mirror_node) given at
- * the half nodes phi_k, k <= nph/2, of each ring only: column col of mirror sector sec[col]
- * has r and theta components even and phi odd in phi (sector 0), or the reverse (sector 1).
- * Only the entries of sector sec[col] are computed (the others set to zero); sec non-NULL. */
+ * the half nodes phi_k, k <= nph/2, of each ring only, in ws->fin at
+ * [((col*3 + comp)*(nph/2 + 1) + k)*nth + i]: column col of mirror sector sec[col] has r and
+ * theta components even and phi odd in phi (sector 0), or the reverse (sector 1).  Only the
+ * entries of sector sec[col] are computed (the others set to zero); sec non-NULL. */
 void pair_project_half(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec);
 /* Index of (t, cs, n, m) in a coef array of pair_project. */
 static inline int pair_cidx(int L, int t, int cs, int n, int m) {

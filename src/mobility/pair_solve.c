@@ -313,7 +313,9 @@ static void image_fields(const double complex *T, const double d[3], double r2, 
 static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am, const double *Rs,
                             const double *Rt, int src, int tgt, double *coefbuf) {
   const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1), nth = ws->nth, nph = ws->nph;
-  const size_t stride = (size_t)nth * nph;
+  /* the layout of pair_project (check_leak: full rings, mirrored) or pair_project_half */
+  const int full = ws->check_leak;
+  const size_t stride = full ? (size_t)nth * nph : (size_t)(nph / 2 + 1) * nth;
   fill_image_tables(ws, Rs, Rt);
   double *cp[PAIR_BATCH];
   for (int c = 0; c < PAIR_BATCH; c++) cp[c] = coefbuf + (size_t)c * ncoef;
@@ -335,7 +337,7 @@ static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_
           double complex U[3][3], c[3][3];
           image_fields(ws->tab_i + (size_t)q * ws->ntab, d, r2, x[2], n, m, al, be, U);
           pair_mode_columns((const double complex(*)[3])U, s, w, c);
-          double *f = ws->fin + (size_t)i * nph + k;
+          double *f = ws->fin + (full ? (size_t)i * nph + k : (size_t)k * nth + i);
           for (int col = 0; col < ncol; col++, f += 3 * stride) {
             double v[3];
             for (int j = 0; j < 3; j++) v[j] = col < 3 ? creal(c[col][j]) : cimag(c[col - 3][j]);
@@ -343,7 +345,7 @@ static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_
             f[stride] = v[0] * et[0] + v[1] * et[1] + v[2] * et[2];
             f[2 * stride] = v[0] * ep[0] + v[1] * ep[1] + v[2] * ep[2];
           }
-          if (ws->check_leak && k > 0 && k < nph / 2) mirror_node(ws, ncol, i, k);
+          if (full && k > 0 && k < nph / 2) mirror_node(ws, ncol, i, k);
         }
       project_add(ws, ix, Am, src, tgt, n, m, ncol, cp);
     }

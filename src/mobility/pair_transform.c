@@ -236,61 +236,97 @@ void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *o
   project_spectra(ws, ncol, mmax, out, sec);
 }
 
-/* The ring sums of pair_project_half for orders m < W (W a multiple of 4, a constant in each
- * instance, so that the compiler keeps the sums in vector registers): acc[m] = sum_k f[k] t_k[m],
- * k = k0..k1, t_k the table row k of width ld. */
-#define RING_SUMS(W)                                                                        \
-  static void ring_sums_##W(const double *f, const double *tab, size_t ld, int k0, int k1,  \
-                            double *out) {                                                  \
-    double acc[W] = {0};                                                                    \
-    for (int k = k0; k <= k1; k++) {                                                        \
-      const double fk = f[k], *t = tab + (size_t)k * ld;                                    \
-      for (int m = 0; m < W; m++) acc[m] += fk * t[m];                                      \
-    }                                                                                       \
-    memcpy(out, acc, sizeof acc);                                                           \
-  }
-RING_SUMS(4)
-RING_SUMS(8)
-RING_SUMS(12)
-RING_SUMS(16)
-#undef RING_SUMS
-
 void pair_project_half(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
-  const int L = ws->L, nth = ws->nth, nph = ws->nph, nf = nph / 2 + 1, h = nph / 2;
-  const size_t ld = (size_t)dft_width(L);
+  const int L = ws->L, nth = ws->nth, h = ws->nph / 2;
+  const size_t ld = (size_t)dft_width(L), hr = (size_t)(h + 1) * nth;
   if (mmax > L) mmax = L;
-  /* the ring sums for the orders m <= mmax the Legendre sums read, instead of the FFT of the
-   * full ring (mirrored half included) */
+  /* the ring sums S(m) for the orders m <= mmax the Legendre sums read, into the FFT output
+   * storage (unused here; it holds 3 nth (h+1) complex per column, more than the 3 nth (L+1)
+   * of S and the 2 nth (h/2+1) of the folded rings U, V after the batch's S) */
+  double *S = (double *)ws->fout, *U = S + (size_t)ws->batch * 3 * (L + 1) * nth;
+  const int km = h / 2;
+  double *V = U + (size_t)(km + 1) * nth;
   for (int c = 0; c < ncol; c++)
     for (int comp = 0; comp < 3; comp++) {
       const int odd = (sec[c] == 1) == (comp != 2);
       const double *tab = ws->dft + (size_t)(odd ? h + 1 : 0) * ld;
-      for (int i = 0; i < nth; i++) {
-        const size_t ring = (size_t)(c * 3 + comp) * nth + i;
-        const double *f = ws->fin + ring * nph;
-        double acc[PAIR_LMAX + 4];
-        const int k0 = odd, k1 = h - odd;
-        if (mmax < 4)
-          ring_sums_4(f, tab, ld, k0, k1, acc);
-        else if (mmax < 8)
-          ring_sums_8(f, tab, ld, k0, k1, acc);
-        else if (mmax < 12)
-          ring_sums_12(f, tab, ld, k0, k1, acc);
-        else if (mmax < 16)
-          ring_sums_16(f, tab, ld, k0, k1, acc);
-        else {
-          for (int m = 0; m <= mmax; m++) acc[m] = 0.0;
-          for (int k = k0; k <= k1; k++) {
-            const double fk = f[k], *t = tab + (size_t)k * ld;
-            for (int m = 0; m <= mmax; m++) acc[m] += fk * t[m];
+      const double *G = ws->fin + (size_t)(c * 3 + comp) * hr;
+      /* fold phi_k with phi_{h-k} = pi - phi_k: cos(m phi_{h-k}) = (-1)^m cos(m phi_k),
+       * sin(m phi_{h-k}) = (-1)^(m+1) sin(m phi_k), so the sums over k <= h/2 take U = f_k +
+       * f_{h-k} (cos, m even; sin, m odd) or V = f_k - f_{h-k}; the middle node k = h/2 (h
+       * even) enters U alone, the ring ends k = 0, h the cosine sums only (weight 1, dft) */
+      for (int k = 0; k <= km; k++) {
+        const double *a = G + (size_t)k * nth, *b = G + (size_t)(h - k) * nth;
+        double *u = U + (size_t)k * nth, *v = V + (size_t)k * nth;
+        if (2 * k == h)
+          for (int i = 0; i < nth; i++) u[i] = a[i], v[i] = 0.0;
+        else
+          for (int i = 0; i < nth; i++) u[i] = a[i] + b[i], v[i] = a[i] - b[i];
+      }
+      for (int m = 0; m <= mmax; m++) {
+        double *Sm = S + ((size_t)(c * 3 + comp) * (L + 1) + m) * nth;
+        const double *src = ((m + odd) & 1) ? V : U;
+        int i0 = 0;
+        /* four rings at a time: the sums stay in registers */
+        for (; i0 + 4 <= nth; i0 += 4) {
+          double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+          for (int k = odd; k <= km; k++) {
+            const double t = tab[(size_t)k * ld + m], *g = src + (size_t)k * nth + i0;
+            a0 += t * g[0], a1 += t * g[1], a2 += t * g[2], a3 += t * g[3];
           }
+          Sm[i0] = a0, Sm[i0 + 1] = a1, Sm[i0 + 2] = a2, Sm[i0 + 3] = a3;
         }
-        double *F = (double *)(ws->fout + ring * nf); /* (re, im) pairs: fftw3.h */
-        for (int m = 0; m <= mmax; m++) {
-          F[2 * m + odd] = acc[m];
-          F[2 * m + 1 - odd] = 0.0;
+        for (; i0 < nth; i0++) {
+          double a0 = 0;
+          for (int k = odd; k <= km; k++) a0 += tab[(size_t)k * ld + m] * src[(size_t)k * nth + i0];
+          Sm[i0] = a0;
         }
       }
     }
-  project_spectra(ws, ncol, mmax, out, sec);
+  /* the Legendre sums of project_spectra for the sector's parts (the others vanish):
+   * sector 0: Re F_r, Re F_theta, Im F_phi; sector 1: Im F_r, Im F_theta, Re F_phi */
+  const double sc = 2.0 * M_PI / ws->nph;
+  double buf[3 * 192]; /* nth <= 4 L + 16 <= 176 */
+  for (int c = 0; c < ncol; c++) {
+    double *coef = out[c];
+    const int s1 = sec[c] == 1;
+    for (int m = 0; m <= mmax; m++) {
+      double *a = buf, *b = buf + nth, *p = buf + 2 * nth;
+      const double *Sr = S + ((size_t)(c * 3 + 0) * (L + 1) + m) * nth, *St = Sr + (size_t)(L + 1) * nth,
+                   *Sp = St + (size_t)(L + 1) * nth;
+      for (int i = 0; i < nth; i++) {
+        const double w = ws->wth[i] * sc;
+        if (s1) /* rs, ts, pc of project_spectra */
+          a[i] = -w * Sr[i], b[i] = -w * St[i], p[i] = w * Sp[i];
+        else /* rc, tc, ps */
+          a[i] = w * Sr[i], b[i] = w * St[i], p[i] = -w * Sp[i];
+      }
+      const double cm = m > 0 ? M_SQRT2 : 1.0;
+      for (int n = m > 1 ? m : 1; n <= L; n++) {
+        const double *P = ws->Pb + (size_t)(n * (n + 1) / 2 + m) * nth;
+        const double *dP = ws->dPb + (size_t)(n * (n + 1) / 2 + m) * nth;
+        const double *Q = ws->mPs + (size_t)(n * (n + 1) / 2 + m) * nth;
+        double x = 0, g = 0, z = 0;
+        if (s1)
+          for (int i = 0; i < nth; i++) {
+            x += P[i] * a[i];
+            z += dP[i] * p[i] + Q[i] * b[i];
+            g += dP[i] * b[i] + Q[i] * p[i];
+          }
+        else
+          for (int i = 0; i < nth; i++) {
+            x += P[i] * a[i];
+            g += dP[i] * b[i] - Q[i] * p[i];
+            z += dP[i] * p[i] - Q[i] * b[i];
+          }
+        x *= cm, g *= cm, z *= cm;
+        coef[pair_cidx(L, PAIR_X, s1, n, m)] = x;
+        coef[pair_cidx(L, PAIR_Y, s1, n, m)] = -2.0 * x + g;
+        coef[pair_cidx(L, PAIR_Z, 1 - s1, n, m)] = -z;
+        coef[pair_cidx(L, PAIR_X, 1 - s1, n, m)] = 0.0;
+        coef[pair_cidx(L, PAIR_Y, 1 - s1, n, m)] = 0.0;
+        coef[pair_cidx(L, PAIR_Z, s1, n, m)] = 0.0;
+      }
+    }
+  }
 }
