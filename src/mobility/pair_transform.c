@@ -13,9 +13,11 @@
  * r^ x grad_s h = phi^ d_theta h - theta^ (1/sin th) d_phi h.
  * Fields of known mirror parity (the wall images of pair_solve.c, given at the half nodes
  * phi_k <= pi) take pair_project_half: F_i(m) for m <= mmax as a cosine (even) or sine (odd)
- * sum over the half ring instead of the FFT of the mirrored full ring; the same F_i(m) to
- * rounding (the friction moves by <= 7e-14 relative at L = 8, 4e-13 at L = 12, %a comparison
- * at 6 configurations), at about 3/4 of the FFT's CPU time (perf, L = 8).
+ * sum over the half ring instead of the FFT of the mirrored full ring (docs/derivations/pair.md
+ * §9); the same F_i(m) to rounding (the friction moves by <= 4.4e-16 mu0 at L = 8 and 12, six
+ * configurations, build/bench/bench_pair_profile L dump).  Cost at L = 8 (perf record -D 1500
+ * build/bench/bench_pair_profile 8 1500): ring transforms and Legendre sums of the cross images
+ * 32 % of a call with the FFT (FFTW 23 %), 21 % of a call a quarter shorter with these sums.
  */
 #include <stdlib.h>
 #include <string.h>
