@@ -276,7 +276,11 @@ static void mirror_node(ewdls_pair_workspace *ws, int ncol, int i, int k) {
  * part 0 adds only signed zeros (0 * a), without the NaN test and library call of a general
  * complex product. */
 static inline double complex mul_minus_i(double c, double complex z) {
-  return CMPLX(c * cimag(z), -c * creal(z));
+  double complex r;
+  double *p = (double *)&r; /* (re, im): a complex has the representation of double[2] (C17 6.2.5) */
+  p[0] = c * cimag(z);
+  p[1] = -c * creal(z);
+  return r;
 }
 
 /* The Lorentz images of the three modes on Theta_n^m at one node (0 <= m <= n <= L): the
