@@ -17,16 +17,11 @@
  */
 #include "pair_internal.h"
 
-static void lamb_alpha_beta(int n, double *al, double *be) {
-  const double nn = n, d = nn * (2.0 * nn - 1.0);
-  *al = -(nn - 2.0) / (2.0 * d);
-  *be = (nn + 1.0) / d;
-}
 
 void pair_mode_velocity(const double complex *T, int nmax, const double d[3], int n, int m,
                         double complex u[3][3]) {
   double al, be;
-  lamb_alpha_beta(n, &al, &be);
+  pair_lamb_alpha_beta(n, &al, &be);
   double complex g[3];
   pair_grad_theta(T, nmax, n, m, g);
   const double complex t = pair_theta(T, nmax, n, m);
@@ -42,26 +37,11 @@ void pair_mode_velocity(const double complex *T, int nmax, const double d[3], in
 
 void pair_mode_image(const double complex *T, int nmax, const double dbar[3], double height, int n,
                      int m, double complex u[3][3]) {
+  (void)nmax; /* every entry read exists for n + 2 <= nmax (pair_mode_image_at) */
   double al, be;
-  lamb_alpha_beta(n, &al, &be);
-  double complex ub[3][3], g[3], g1[3];
-  pair_mode_velocity(T, nmax, dbar, n, m, ub);
-  pair_grad_theta(T, nmax, n, m, g);
-  pair_grad_theta(T, nmax, n + 1, m, g1);
-  const double complex t = pair_theta(T, nmax, n, m), t1 = pair_theta(T, nmax, n + 1, m);
+  pair_lamb_alpha_beta(n, &al, &be);
   const double r2 = dbar[0] * dbar[0] + dbar[1] * dbar[1] + dbar[2] * dbar[2];
-  const double h2 = 2.0 * height, hh = height * height;
-  for (int k = 0; k < 3; k++) {
-    const double s = k == 2 ? -1.0 : 1.0;
-    /* pressure mode */
-    double complex gz = al * (-2.0 * dbar[k] * t1 - r2 * g1[k]) + be * dbar[2] * g[k];
-    if (k == 2) gz += be * t;
-    u[0][k] = -ub[0][k] + s * (h2 * gz + hh * g[k]);
-    /* potential mode */
-    u[1][k] = -ub[1][k] + s * h2 * (-g1[k]);
-    /* rotlet mode */
-    u[2][k] = -ub[2][k] + s * h2 * (-I * (double)m * g[k]);
-  }
+  pair_mode_image_at(T, dbar, r2, height, n, m, al, be, u);
 }
 
 void pair_lamb_weights(int n, double *pX, double *fX, double *pY, double *fY, double *cZ) {

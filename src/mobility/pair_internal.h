@@ -155,13 +155,57 @@ static inline void pair_grad_theta(const double complex *T, int nmax, int n, int
 double pair_real_scale(int n, int m);
 
 /* ---- pair_field.c ---- */
+/* Lamb's pressure-mode coefficients of degree n (pair_field.c header): u = alpha_n r^2 grad p +
+ * beta_n r p, alpha_n = -(n-2)/(2n(2n-1)), beta_n = (n+1)/(n(2n-1)). */
+static inline void pair_lamb_alpha_beta(int n, double *al, double *be) {
+  const double nn = n, d = nn * (2.0 * nn - 1.0);
+  *al = -(nn - 2.0) / (2.0 * d);
+  *be = (nn + 1.0) / d;
+}
+/* (-i c) z for real c, written out: the product C forms for the constant -c I, whose real
+ * part 0 adds only signed zeros (0 * a), without the NaN test and library call of a general
+ * complex product. */
+static inline double complex pair_mul_minus_i(double c, double complex z) {
+  double complex r;
+  double *p = (double *)&r; /* (re, im): a complex has the representation of double[2] (C17 6.2.5) */
+  p[0] = c * cimag(z);
+  p[1] = -c * creal(z);
+  return r;
+}
+/* pair_mode_image (below, the formulas in pair_field.c's header) with r2 = |dbar|^2 and
+ * alpha_n, beta_n (pair_lamb_alpha_beta) given, for 0 <= m <= n and n + 2 <= nmax of the
+ * table T: its entries are read directly (Theta_{n'}^{-1} = -conj Theta_{n'}^1), grad Theta_n^m
+ * (the direct pressure field's and the image terms') once.  Inline: the cross-image blocks
+ * (pair_solve.c) call it at every node for every mode. */
+static inline void pair_mode_image_at(const double complex *T, const double d[3], double r2, double height, int n,
+                                      int m, double al, double be, double complex u[3][3]) {
+  const double complex *T1 = T + (n + 1) * (n + 2) / 2, *T2 = T + (n + 2) * (n + 3) / 2;
+  const double complex t = T[n * (n + 1) / 2 + m], t1 = T1[m];
+  const double complex dn = m > 0 ? T1[m - 1] : -conj(T1[1]), dn1 = m > 0 ? T2[m - 1] : -conj(T2[1]);
+  /* grad Theta_n^m and grad Theta_{n+1}^m by the ladders of pair_grad_theta */
+  const double complex g[3] = {0.5 * (T1[m + 1] - dn), pair_mul_minus_i(0.5, T1[m + 1] + dn), -t1};
+  const double complex g1[3] = {0.5 * (T2[m + 1] - dn1), pair_mul_minus_i(0.5, T2[m + 1] + dn1), -T2[m]};
+  /* the direct rotlet field grad chi x dbar at the mirror point */
+  const double complex rot[3] = {g[1] * d[2] - g[2] * d[1], g[2] * d[0] - g[0] * d[2], g[0] * d[1] - g[1] * d[0]};
+  const double h2 = 2.0 * height, hh = height * height;
+  for (int k = 0; k < 3; k++) {
+    const double s = k == 2 ? -1.0 : 1.0;
+    const double complex ub0 = al * r2 * g[k] + be * d[k] * t; /* the direct pressure field */
+    double complex gz = al * (-2.0 * d[k] * t1 - r2 * g1[k]) + be * d[2] * g[k];
+    if (k == 2) gz += be * t;
+    u[0][k] = -ub0 + s * (h2 * gz + hh * g[k]);
+    u[1][k] = -g[k] + s * h2 * (-g1[k]);
+    u[2][k] = -rot[k] + s * h2 * pair_mul_minus_i((double)m, g[k]);
+  }
+}
 /* Complex velocity of the three Lamb modes built on Theta_n^m at point d
  * relative to the source centre (eta = 1): u[0] pressure mode p = Theta,
  * u[1] potential mode Phi = Theta, u[2] rotlet mode chi = Theta (docs/derivations/pair.md §3). */
 void pair_mode_velocity(const double complex *T, int nmax, const double d[3], int n, int m,
                         double complex u[3][3]);
 /* Lorentz reflection of the three modes at field point x (x[2] > 0): T, dbar are
- * the table and the point xbar - R_source, xbar = (x, y, -z) (docs/derivations/pair.md §5). */
+ * the table and the point xbar - R_source, xbar = (x, y, -z) (docs/derivations/pair.md §5).
+ * 0 <= m <= n, n + 2 <= nmax (pair_mode_image_at). */
 void pair_mode_image(const double complex *T, int nmax, const double dbar[3], double height, int n,
                      int m, double complex u[3][3]);
 /* Coefficients (pressure, potential) of the X and Y unknowns and the rotlet

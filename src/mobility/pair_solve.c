@@ -272,43 +272,6 @@ static void mirror_node(ewdls_pair_workspace *ws, int ncol, int i, int k) {
   }
 }
 
-/* (-i c) z for real c, written out: the product C forms for the constant -c I, whose real
- * part 0 adds only signed zeros (0 * a), without the NaN test and library call of a general
- * complex product. */
-static inline double complex mul_minus_i(double c, double complex z) {
-  double complex r;
-  double *p = (double *)&r; /* (re, im): a complex has the representation of double[2] (C17 6.2.5) */
-  p[0] = c * cimag(z);
-  p[1] = -c * creal(z);
-  return r;
-}
-
-/* The Lorentz images of the three modes on Theta_n^m at one node (0 <= m <= n <= L): the
- * arithmetic of pair_mode_image (pair_field.c: pair_mode_velocity at dbar, grad Theta_n^m,
- * grad Theta_{n+1}^m), operation for operation, with the table entries read directly (every
- * one exists: n + 2 <= nmax, m + 1 <= n + 1; Theta_{n'}^{-1} = -conj Theta_{n'}^1), the
- * gradient of Theta_n^m, which pair_mode_image evaluates twice, once, and r2, the Lamb
- * alpha_n, beta_n hoisted by the caller. */
-static void image_fields(const double complex *T, const double d[3], double r2, double height, int n, int m,
-                         double al, double be, double complex u[3][3]) {
-  const double complex *T1 = T + (n + 1) * (n + 2) / 2, *T2 = T + (n + 2) * (n + 3) / 2;
-  const double complex t = T[n * (n + 1) / 2 + m], t1 = T1[m];
-  const double complex dn = m > 0 ? T1[m - 1] : -conj(T1[1]), dn1 = m > 0 ? T2[m - 1] : -conj(T2[1]);
-  const double complex g[3] = {0.5 * (T1[m + 1] - dn), mul_minus_i(0.5, T1[m + 1] + dn), -t1};
-  const double complex g1[3] = {0.5 * (T2[m + 1] - dn1), mul_minus_i(0.5, T2[m + 1] + dn1), -T2[m]};
-  const double complex rot[3] = {g[1] * d[2] - g[2] * d[1], g[2] * d[0] - g[0] * d[2], g[0] * d[1] - g[1] * d[0]};
-  const double h2 = 2.0 * height, hh = height * height;
-  for (int k = 0; k < 3; k++) {
-    const double s = k == 2 ? -1.0 : 1.0;
-    const double complex ub0 = al * r2 * g[k] + be * d[k] * t;
-    double complex gz = al * (-2.0 * d[k] * t1 - r2 * g1[k]) + be * d[2] * g[k];
-    if (k == 2) gz += be * t;
-    u[0][k] = -ub0 + s * (h2 * gz + hh * g[k]);
-    u[1][k] = -g[k] + s * h2 * (-g1[k]);
-    u[2][k] = -rot[k] + s * h2 * mul_minus_i((double)m, g[k]);
-  }
-}
-
 /* Add the wall image of every mode of source sphere src (at Rs), projected on the nodes of
  * target sphere tgt (at Rt), to the sector matrices Am.  Both centres on y = 0.  (The direct
  * blocks come from the axial frame, pair_axial.c; the image has no such symmetry.)  Each
@@ -326,8 +289,8 @@ static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_
   for (int n = 1; n <= L; n++) {
     double w[5];
     pair_lamb_weights(n, &w[0], &w[1], &w[2], &w[3], &w[4]);
-    /* alpha_n, beta_n of pair_field.c's lamb_alpha_beta */
-    const double nn = n, dal = nn * (2.0 * nn - 1.0), al = -(nn - 2.0) / (2.0 * dal), be = (nn + 1.0) / dal;
+    double al, be;
+    pair_lamb_alpha_beta(n, &al, &be);
     for (int m = 0; m <= n && m <= mmax; m++) {
       const double s = ws->snm[n * (n + 1) / 2 + m];
       const int ncol = m == 0 ? 3 : 6;
@@ -339,7 +302,7 @@ static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_
           const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
           const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
           double complex U[3][3], c[3][3];
-          image_fields(ws->tab_i + (size_t)q * ws->ntab, d, r2, x[2], n, m, al, be, U);
+          pair_mode_image_at(ws->tab_i + (size_t)q * ws->ntab, d, r2, x[2], n, m, al, be, U);
           pair_mode_columns((const double complex(*)[3])U, s, w, c);
           double *f = ws->fin + (full ? (size_t)i * nph + k : (size_t)k * nth + i);
           for (int col = 0; col < ncol; col++, f += 3 * stride) {
