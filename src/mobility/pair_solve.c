@@ -216,27 +216,16 @@ void ewdls_pair_options_default(ewdls_pair_options *opts) {
   opts->wall = 1;
 }
 
-/* Write the three (m = 0) or six real columns of mode (n, m) with field U (complex
- * velocities of the pressure, potential and rotlet modes, pair_mode_velocity) at
- * node q: column X, Y, Z of the real part, then of the imaginary part. */
-static void put_mode(ewdls_pair_workspace *ws, int q, double complex U[3][3], double s, const double w[5],
-                     int ncol) {
-  double complex c[3][3];
-  pair_mode_columns((const double complex(*)[3])U, s, w, c);
-  for (int col = 0; col < ncol; col++) {
-    double v[3];
-    for (int k = 0; k < 3; k++) v[k] = col < 3 ? creal(c[col][k]) : cimag(c[col - 3][k]);
-    pair_put_node(ws, col, q, v);
-  }
-}
-
 /* Project the ncol columns now in ws->fin and add them to the sector matrices Am as the
  * columns of source sphere src, harmonic (n, m), rows of target sphere tgt. */
 static void project_add(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am, int src, int tgt,
                         int n, int m, int ncol, double *const *cp) {
   const int L = ws->L, mmax = ix->mmax;
   static const int colsec[6] = {0, 0, 1, 1, 1, 0}; /* pair_sector(c % 3, c / 3) */
-  pair_project(ws, ncol, mmax, cp, ws->check_leak ? NULL : colsec);
+  if (ws->check_leak)
+    pair_project(ws, ncol, mmax, cp, NULL);
+  else
+    pair_project_half(ws, ncol, mmax, cp, colsec);
   for (int c = 0; c < ncol; c++) {
     const int t = c % 3, cs = c / 3, sec = pair_sector(t, cs);
     const int ns = ix->ns[sec];
@@ -295,30 +284,46 @@ static void mirror_node(ewdls_pair_workspace *ws, int ncol, int i, int k) {
 
 /* Add the wall image of every mode of source sphere src (at Rs), projected on the nodes of
  * target sphere tgt (at Rt), to the sector matrices Am.  Both centres on y = 0.  (The direct
- * blocks come from the axial frame, pair_axial.c; the image has no such symmetry.) */
+ * blocks come from the axial frame, pair_axial.c; the image has no such symmetry.)  Each
+ * node's columns are those of pair_mode_columns in the spherical components of
+ * pair_put_node, with the same arithmetic. */
 static void add_image_block(ewdls_pair_workspace *ws, const pair_index *ix, gsl_matrix *const *Am, const double *Rs,
                             const double *Rt, int src, int tgt, double *coefbuf) {
-  const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1), nph = ws->nph;
+  const int L = ws->L, mmax = ix->mmax, ncoef = 6 * (L + 1) * (L + 1), nth = ws->nth, nph = ws->nph;
+  /* the layout of pair_project (check_leak: full rings, mirrored) or pair_project_half */
+  const int full = ws->check_leak;
+  const size_t stride = full ? (size_t)nth * nph : (size_t)(nph / 2 + 1) * nth;
   fill_image_tables(ws, Rs, Rt);
   double *cp[PAIR_BATCH];
   for (int c = 0; c < PAIR_BATCH; c++) cp[c] = coefbuf + (size_t)c * ncoef;
   for (int n = 1; n <= L; n++) {
     double w[5];
     pair_lamb_weights(n, &w[0], &w[1], &w[2], &w[3], &w[4]);
+    double al, be;
+    pair_lamb_alpha_beta(n, &al, &be);
     for (int m = 0; m <= n && m <= mmax; m++) {
       const double s = ws->snm[n * (n + 1) / 2 + m];
       const int ncol = m == 0 ? 3 : 6;
-      for (int q = 0; q < ws->nnode; q++) {
-        const int k = q % nph;
-        if (!half_node(ws, q)) continue;
-        const double *e = ws->er + 3 * q;
-        const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
-        const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
-        double complex U[3][3];
-        pair_mode_image(ws->tab_i + (size_t)q * ws->ntab, ws->nmax, d, x[2], n, m, U);
-        put_mode(ws, q, U, s, w, ncol);
-        if (k > 0 && k < nph / 2) mirror_node(ws, ncol, q / nph, k);
-      }
+      for (int i = 0; i < nth; i++)
+        for (int k = 0; k <= nph / 2; k++) {
+          const int q = i * nph + k;
+          const double *e = ws->er + 3 * q, *et = ws->et + 3 * q, *ep = ws->ep + 3 * q;
+          const double x[3] = {Rt[0] + e[0], Rt[1] + e[1], Rt[2] + e[2]};
+          const double d[3] = {x[0] - Rs[0], x[1] - Rs[1], -x[2] - Rs[2]};
+          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          double complex U[3][3], c[3][3];
+          pair_mode_image_at(ws->tab_i + (size_t)q * ws->ntab, d, r2, x[2], n, m, al, be, U);
+          pair_mode_columns((const double complex(*)[3])U, s, w, c);
+          double *f = ws->fin + (full ? (size_t)i * nph + k : (size_t)k * nth + i);
+          for (int col = 0; col < ncol; col++, f += 3 * stride) {
+            double v[3];
+            for (int j = 0; j < 3; j++) v[j] = col < 3 ? creal(c[col][j]) : cimag(c[col - 3][j]);
+            f[0] = v[0] * e[0] + v[1] * e[1] + v[2] * e[2];
+            f[stride] = v[0] * et[0] + v[1] * et[1] + v[2] * et[2];
+            f[2 * stride] = v[0] * ep[0] + v[1] * ep[1] + v[2] * ep[2];
+          }
+          if (full && k > 0 && k < nph / 2) mirror_node(ws, ncol, i, k);
+        }
       project_add(ws, ix, Am, src, tgt, n, m, ncol, cp);
     }
   }

@@ -11,6 +11,13 @@
  *   X = (V_r)_nm,  Y = -2 X + int V_t . grad_s h,  Z = -int V_t . (r^ x grad_s h),
  * with grad_s h = theta^ d_theta h + phi^ (1/sin th) d_phi h and
  * r^ x grad_s h = phi^ d_theta h - theta^ (1/sin th) d_phi h.
+ * Fields of known mirror parity (the wall images of pair_solve.c, given at the half nodes
+ * phi_k <= pi) take pair_project_half: F_i(m) for m <= mmax as a cosine (even) or sine (odd)
+ * sum over the half ring instead of the FFT of the mirrored full ring (docs/derivations/pair.md
+ * §9); the same F_i(m) to rounding (the friction moves by <= 4.4e-16 mu0 at L = 8 and 12, six
+ * configurations, build/bench/bench_pair_profile L dump).  Cost at L = 8 (perf record -D 1500
+ * build/bench/bench_pair_profile 8 1500): ring transforms and Legendre sums of the cross images
+ * 32 % of a call with the FFT (FFTW 23 %), 21 % of a call a quarter shorter with these sums.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +46,10 @@ static void gl_refine(int n, double *x, double *w) {
   *w = 2.0 / ((1.0 - *x * *x) * dp * dp);
 }
 
+/* Row width of the ring-sum table ws->dft: the orders 0..L padded to a multiple of 4 (the
+ * padding is zero), for the fixed-width sums of pair_project_half. */
+static int dft_width(int L) { return (L + 4) / 4 * 4; }
+
 void pair_grid_free(ewdls_pair_workspace *ws) {
   free(ws->xth);
   free(ws->wth);
@@ -53,8 +64,10 @@ void pair_grid_free(ewdls_pair_workspace *ws) {
   free(ws->dPb);
   free(ws->mPs);
   free(ws->snm);
+  free(ws->dft);
   if (ws->plan) fftw_destroy_plan(ws->plan);
-  ws->plan = NULL;
+  if (ws->plan_half) fftw_destroy_plan(ws->plan_half);
+  ws->plan = ws->plan_half = NULL;
   if (ws->fin) fftw_free(ws->fin);
   if (ws->fout) fftw_free(ws->fout);
   ws->fin = NULL;
@@ -81,6 +94,7 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   ws->dPb = malloc((size_t)nlm * nth_ * sizeof(double));
   ws->mPs = malloc((size_t)nlm * nth_ * sizeof(double));
   ws->snm = malloc((size_t)(ws->nmax + 1) * (ws->nmax + 2) / 2 * sizeof(double));
+  ws->dft = calloc((size_t)2 * (nph / 2 + 1) * dft_width(L), sizeof(double));
   const size_t nfin = (size_t)ws->batch * 3 * nth_ * nph;
   const size_t nfout = (size_t)ws->batch * 3 * nth_ * (nph / 2 + 1);
   ws->fin = fftw_malloc(nfin * sizeof(double));
@@ -89,7 +103,7 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   double *leg = malloc(gsl_sf_legendre_array_n((size_t)L) * sizeof(double));
   double *dleg = malloc(gsl_sf_legendre_array_n((size_t)L) * sizeof(double));
   if (!ws->xth || !ws->wth || !ws->sth || !ws->cph || !ws->sph || !ws->trig || !ws->er || !ws->et || !ws->ep ||
-      !ws->Pb || !ws->dPb || !ws->mPs || !ws->snm || !ws->fin || !ws->fout || !gl || !leg || !dleg) {
+      !ws->Pb || !ws->dPb || !ws->mPs || !ws->snm || !ws->dft || !ws->fin || !ws->fout || !gl || !leg || !dleg) {
     if (gl) gsl_integration_glfixed_table_free(gl);
     free(leg);
     free(dleg);
@@ -134,6 +148,16 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
       ws->trig[2 * ((size_t)m * nph + k) + 1] = sin(a);
     }
   }
+  /* the ring transform of a field even in phi, F(m) = f_0 + (-1)^m f_{nph/2} + 2 sum_{0<k<nph/2}
+   * f_k cos(m phi_k), and of an odd one, Im F(m) = -2 sum_{0<k<nph/2} f_k sin(m phi_k)
+   * (F of pair_project; its other part vanishes by the parity) */
+  for (int k = 0; k <= nph / 2; k++)
+    for (int m = 0; m <= L; m++) {
+      const double wk = k == 0 || k == nph / 2 ? 1.0 : 2.0;
+      const size_t ld = (size_t)dft_width(L);
+      ws->dft[(size_t)k * ld + m] = wk * ws->trig[2 * ((size_t)m * nph + k)];
+      ws->dft[(size_t)(nph / 2 + 1 + k) * ld + m] = -2.0 * ws->trig[2 * ((size_t)m * nph + k) + 1];
+    }
   for (int i = 0; i < nth_; i++)
     for (int k = 0; k < nph; k++) {
       const int o = 3 * (i * nph + k);
@@ -148,14 +172,18 @@ int pair_grid_init(ewdls_pair_workspace *ws, int nth) {
   int len = nph;
   ws->plan = fftw_plan_many_dft_r2c(1, &len, ws->batch * 3 * nth_, ws->fin, NULL, 1, nph, ws->fout,
                                     NULL, 1, nph / 2 + 1, FFTW_ESTIMATE);
-  if (!ws->plan) return ewdls_status_set(EWDLS_EFAILED, "pair workspace: FFTW planning failed");
+  /* the m = 0 wall images have 3 columns, half the batch: their rings only, instead of
+   * transforming the unused half (bitwise the same coefficients: the friction at L = 4, 8, 12
+   * is unchanged to the last bit, %a) */
+  ws->plan_half = fftw_plan_many_dft_r2c(1, &len, ws->batch / 2 * 3 * nth_, ws->fin, NULL, 1, nph, ws->fout,
+                                         NULL, 1, nph / 2 + 1, FFTW_ESTIMATE);
+  if (!ws->plan || !ws->plan_half) return ewdls_status_set(EWDLS_EFAILED, "pair workspace: FFTW planning failed");
   return EWDLS_SUCCESS;
 }
 
-void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
+/* The Legendre sums of the projection from the ring transforms in ws->fout. */
+static void project_spectra(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
   const int L = ws->L, nth = ws->nth, nph = ws->nph, nf = nph / 2 + 1;
-  if (mmax > L) mmax = L;
-  fftw_execute(ws->plan);
   const double sc = 2.0 * M_PI / nph;
   /* nth <= 4 L + 16 <= 176 (pair_workspace_alloc_grid) */
   double buf[6 * 192];
@@ -199,6 +227,107 @@ void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *o
         coef[pair_cidx(L, PAIR_Y, 1, n, m)] = -2.0 * xs + gs;
         coef[pair_cidx(L, PAIR_Z, 0, n, m)] = -hc;
         coef[pair_cidx(L, PAIR_Z, 1, n, m)] = -hs;
+      }
+    }
+  }
+}
+
+void pair_project(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
+  if (mmax > ws->L) mmax = ws->L;
+  fftw_execute(2 * ncol <= ws->batch ? ws->plan_half : ws->plan);
+  project_spectra(ws, ncol, mmax, out, sec);
+}
+
+void pair_project_half(ewdls_pair_workspace *ws, int ncol, int mmax, double *const *out, const int *sec) {
+  const int L = ws->L, nth = ws->nth, h = ws->nph / 2;
+  const size_t ld = (size_t)dft_width(L), hr = (size_t)(h + 1) * nth;
+  if (mmax > L) mmax = L;
+  /* the ring sums S(m) for the orders m <= mmax the Legendre sums read, into the FFT output
+   * storage (unused here; it holds 3 nth (h+1) complex per column, more than the 3 nth (L+1)
+   * of S and the 2 nth (h/2+1) of the folded rings U, V after the batch's S) */
+  double *S = (double *)ws->fout, *U = S + (size_t)ws->batch * 3 * (L + 1) * nth;
+  const int km = h / 2;
+  double *V = U + (size_t)(km + 1) * nth;
+  for (int c = 0; c < ncol; c++)
+    for (int comp = 0; comp < 3; comp++) {
+      const int odd = (sec[c] == 1) == (comp != 2);
+      const double *tab = ws->dft + (size_t)(odd ? h + 1 : 0) * ld;
+      const double *G = ws->fin + (size_t)(c * 3 + comp) * hr;
+      /* fold phi_k with phi_{h-k} = pi - phi_k: cos(m phi_{h-k}) = (-1)^m cos(m phi_k),
+       * sin(m phi_{h-k}) = (-1)^(m+1) sin(m phi_k), so the sums over k <= h/2 take U = f_k +
+       * f_{h-k} (cos, m even; sin, m odd) or V = f_k - f_{h-k}; the middle node k = h/2 (h
+       * even) enters U alone, the ring ends k = 0, h the cosine sums only (weight 1, dft) */
+      for (int k = 0; k <= km; k++) {
+        const double *a = G + (size_t)k * nth, *b = G + (size_t)(h - k) * nth;
+        double *u = U + (size_t)k * nth, *v = V + (size_t)k * nth;
+        if (2 * k == h)
+          for (int i = 0; i < nth; i++) u[i] = a[i], v[i] = 0.0;
+        else
+          for (int i = 0; i < nth; i++) u[i] = a[i] + b[i], v[i] = a[i] - b[i];
+      }
+      for (int m = 0; m <= mmax; m++) {
+        double *Sm = S + ((size_t)(c * 3 + comp) * (L + 1) + m) * nth;
+        const double *src = ((m + odd) & 1) ? V : U;
+        int i0 = 0;
+        /* four rings at a time: the sums stay in registers */
+        for (; i0 + 4 <= nth; i0 += 4) {
+          double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+          for (int k = odd; k <= km; k++) {
+            const double t = tab[(size_t)k * ld + m], *g = src + (size_t)k * nth + i0;
+            a0 += t * g[0], a1 += t * g[1], a2 += t * g[2], a3 += t * g[3];
+          }
+          Sm[i0] = a0, Sm[i0 + 1] = a1, Sm[i0 + 2] = a2, Sm[i0 + 3] = a3;
+        }
+        for (; i0 < nth; i0++) {
+          double a0 = 0;
+          for (int k = odd; k <= km; k++) a0 += tab[(size_t)k * ld + m] * src[(size_t)k * nth + i0];
+          Sm[i0] = a0;
+        }
+      }
+    }
+  /* the Legendre sums of project_spectra for the sector's parts (the others vanish):
+   * sector 0: Re F_r, Re F_theta, Im F_phi; sector 1: Im F_r, Im F_theta, Re F_phi */
+  const double sc = 2.0 * M_PI / ws->nph;
+  double buf[3 * 192]; /* nth <= 4 L + 16 <= 176 */
+  for (int c = 0; c < ncol; c++) {
+    double *coef = out[c];
+    const int s1 = sec[c] == 1;
+    for (int m = 0; m <= mmax; m++) {
+      double *a = buf, *b = buf + nth, *p = buf + 2 * nth;
+      const double *Sr = S + ((size_t)(c * 3 + 0) * (L + 1) + m) * nth, *St = Sr + (size_t)(L + 1) * nth,
+                   *Sp = St + (size_t)(L + 1) * nth;
+      for (int i = 0; i < nth; i++) {
+        const double w = ws->wth[i] * sc;
+        if (s1) /* rs, ts, pc of project_spectra */
+          a[i] = -w * Sr[i], b[i] = -w * St[i], p[i] = w * Sp[i];
+        else /* rc, tc, ps */
+          a[i] = w * Sr[i], b[i] = w * St[i], p[i] = -w * Sp[i];
+      }
+      const double cm = m > 0 ? M_SQRT2 : 1.0;
+      for (int n = m > 1 ? m : 1; n <= L; n++) {
+        const double *P = ws->Pb + (size_t)(n * (n + 1) / 2 + m) * nth;
+        const double *dP = ws->dPb + (size_t)(n * (n + 1) / 2 + m) * nth;
+        const double *Q = ws->mPs + (size_t)(n * (n + 1) / 2 + m) * nth;
+        double x = 0, g = 0, z = 0;
+        if (s1)
+          for (int i = 0; i < nth; i++) {
+            x += P[i] * a[i];
+            z += dP[i] * p[i] + Q[i] * b[i];
+            g += dP[i] * b[i] + Q[i] * p[i];
+          }
+        else
+          for (int i = 0; i < nth; i++) {
+            x += P[i] * a[i];
+            g += dP[i] * b[i] - Q[i] * p[i];
+            z += dP[i] * p[i] - Q[i] * b[i];
+          }
+        x *= cm, g *= cm, z *= cm;
+        coef[pair_cidx(L, PAIR_X, s1, n, m)] = x;
+        coef[pair_cidx(L, PAIR_Y, s1, n, m)] = -2.0 * x + g;
+        coef[pair_cidx(L, PAIR_Z, 1 - s1, n, m)] = -z;
+        coef[pair_cidx(L, PAIR_X, 1 - s1, n, m)] = 0.0;
+        coef[pair_cidx(L, PAIR_Y, 1 - s1, n, m)] = 0.0;
+        coef[pair_cidx(L, PAIR_Z, s1, n, m)] = 0.0;
       }
     }
   }
