@@ -69,7 +69,8 @@
  * move at the level of the projection's aliasing, far below the truncation error; v5: the
  * neighbour's part of the friction solved for directly and the one-sphere part exact,
  * docs/derivations/pair.md §10, results move at the level of rounding, and the sphere-sphere
- * correction left out beyond pair_lub_skip_distance, where it is below 1e-18). */
+ * correction left out beyond pair_lub_skip_distance, where it is below 1e-18; the cross images
+ * projected from the half ring, docs/derivations/pair.md §9, also at rounding level). */
 #define EWDLS_PAIR_SOLVER_ID "ewdls-pair multipole+images+lubrication v5"
 
 typedef struct ewdls_pair_workspace ewdls_pair_workspace;
