@@ -55,7 +55,7 @@ double *stage_self_gaps(const stage_self_preset *p) {
  * docs/hydrodynamics.md "Convergence and cost"), so no single step contains the error of L:
  * at the standard order 8 the step to 6 was 2.3x below |Delta(8) - Delta(16)| at gap 0.036, the
  * step to 12 1.26x below it at gap 0.26 (build/bench/bench_self_floor GAP, docs/accuracy.md
- * §5).  With e(L) ~ A L^-p and p >= P_MIN, |e(L)| <= |Delta(L) - Delta(L')| / (1 - (L/L')^P_MIN);
+ * §8).  With e(L) ~ A L^-p and p >= P_MIN, |e(L)| <= |Delta(L) - Delta(L')| / (1 - (L/L')^P_MIN);
  * the embedded step is added for the non-monotone cases (at gap 1, Delta(12) lies farther from
  * Delta(16) than Delta(8) does).  Sets of samples: fine at L, coarse at L with L - 2 embedded,
  * coarse at L'. */
