@@ -28,8 +28,8 @@
  *
  * Cost (docs/hydrodynamics.md "Convergence and cost", OpenBLAS, one BLAS thread):
  * allocation ~1 s (exact two-sphere tables; milliseconds with _alloc_shared); one
- * configuration ~1.2, 3.8, 12, 25, 49, 180 ms at L = 4, 6, 8, 10, 12, 16 when its heights
- * are in the workspace's height cache (below).
+ * configuration ~0.5, 1.7, 4.2, 10.5 ms of CPU at L = 4, 6, 8, 10 when its heights are in the
+ * workspace's height cache (below; the quietest minutes of the measurements, solver v5).
  *
  * Thread safety: ewdls_pair_workspace_alloc/_alloc_shared/free create and destroy FFTW
  * plans and must not run concurrently with any other FFTW planning (FFTW's planner is
@@ -54,7 +54,7 @@
 #define EWDLS_PAIR_ORDER_MAX 40
 /* Default order of the CLI (docs/hydrodynamics.md, with lubrication): max error of the
  * mobility components ~5e-12 at mid-range (1.5, 2.5, 3), ~2e-4 at (1.01, 1.01, 2.01);
- * L = 6 already gives 7e-7 at mid-range in ~2 ms, L = 8 2e-8 in ~6 ms (CPU time of one call,
+ * L = 6 already gives 7e-7 at mid-range in ~2 ms, L = 8 2e-8 in ~4-5 ms (CPU time of one call,
  * build/bench/bench_pair, docs/hydrodynamics.md "Convergence and cost"). */
 #define EWDLS_PAIR_ORDER_DEFAULT 12
 
