@@ -37,10 +37,9 @@
  * thread.  No static mutable state.
  *
  * Reuse inside a workspace (docs/hydrodynamics.md "Convergence and cost"): the wall image of a sphere
- * on itself and the sphere-wall lubrication correction depend on that sphere's height
- * only and are kept for the 64 most recently used heights; the free two-sphere problem
- * of the sphere-sphere correction shares the direct-field evaluation of the wall
- * problem.  Cached blocks are bitwise what a fresh evaluation gives, so a result never
+ * on itself, that sphere's own solution and its exact friction depend on its height only and
+ * are kept for the 64 most recently used heights; the free two-sphere problem of the
+ * sphere-sphere correction is built from the same axial blocks as the wall problem.  Cached blocks are bitwise what a fresh evaluation gives, so a result never
  * depends on what the workspace solved before.
  */
 #ifndef EWDLS_PAIR_H

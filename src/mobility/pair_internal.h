@@ -313,10 +313,10 @@ int pair_friction_wall_and_free(ewdls_pair_workspace *ws, double z1, double z2, 
  * coupling blocks, X0 each sphere's own solution), so that it carries rounding relative
  * to itself, not to the O(1) friction, and vanishes exactly with the couplings.
  * dzeta in the laboratory frame (sphere 1 at (0, 0, z1), sphere 2 at (rho, 0, z2)); one
- * (may be NULL) receives the two zeta1^(L) blocks.  Llow > 0 (wall = 1 only): the same at
- * the embedded order (dzeta_low, one_low), from the same assembly.  The wall-free pair is
- * solved on its line of centres, where zeta1^(L) is Stokes' drag exactly.  EWDLS_EINVAL for
- * an Llow outside [1, L) or with wall = 0. */
+ * (may be NULL; wall = 1 only) receives the two zeta1^(L) blocks.  Llow > 0 (wall = 1 only):
+ * the same at the embedded order (dzeta_low, one_low), from the same assembly.  The wall-free
+ * pair is solved on its line of centres, where zeta1^(L) is Stokes' drag exactly.
+ * EWDLS_EINVAL for an Llow outside [1, L), or for Llow or one with wall = 0. */
 int pair_friction_split(ewdls_pair_workspace *ws, int wall, double z1, double z2, double rho, int Llow,
                         double dzeta[12][12], double one[12][12], double dzeta_low[12][12], double one_low[12][12]);
 /* The free pair (no wall) on its line of centres, rotated to the laboratory frame, with

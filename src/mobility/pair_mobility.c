@@ -155,9 +155,17 @@ static int parts_compute(ewdls_pair_workspace *ws, double z1, double z2, double 
   if (lub == EWDLS_PAIR_LUB_ALL && !ws->tw)
     return ewdls_status_set(EWDLS_EINVAL, "pair: this workspace has no exact two-sphere functions");
   const int raw_one = o->wall && lub == EWDLS_PAIR_LUB_NONE;
+  /* where the sphere-sphere correction zeta2^exact - zeta2^(L) is above LUB_SKIP_BOUND */
+  const double sdist = hypot(rho, z2 - z1);
+  const int lub_ss = lub == EWDLS_PAIR_LUB_ALL;
+  const int at_L = lub_ss && sdist < pair_lub_skip_distance(ws->L);
+  const int at_low = lub_ss && pl && sdist < pair_lub_skip_distance(Llow);
   double one[12][12], one_low[12][12];
-  int s = pair_friction_split(ws, o->wall, z1, z2, rho, Llow, p->dzeta, raw_one ? one : NULL, pl ? pl->dzeta : NULL,
-                              raw_one && pl ? one_low : NULL);
+  int s = EWDLS_SUCCESS;
+  /* the free pair with the correction is zeta2^exact itself (below): no multipole solve */
+  if (o->wall || !at_L)
+    s = pair_friction_split(ws, o->wall, z1, z2, rho, Llow, p->dzeta, raw_one ? one : NULL, pl ? pl->dzeta : NULL,
+                            raw_one && pl ? one_low : NULL);
   if (s) return s;
   pair_parts *q[2] = {p, pl};
   for (int k = 0; k < 2; k++)
@@ -178,10 +186,6 @@ static int parts_compute(ewdls_pair_workspace *ws, double z1, double z2, double 
   } else {
     if ((s = put_exact(ws, z1, 0, p, pl)) || (s = put_exact(ws, z2, 1, p, pl))) return s;
   }
-  if (lub != EWDLS_PAIR_LUB_ALL) return EWDLS_SUCCESS;
-  /* the sphere-sphere correction zeta2^exact - zeta2^(L) where it is above LUB_SKIP_BOUND */
-  const double sdist = hypot(rho, z2 - z1);
-  const int at_L = sdist < pair_lub_skip_distance(ws->L), at_low = pl && sdist < pair_lub_skip_distance(Llow);
   if (!at_L && !at_low) return EWDLS_SUCCESS;
   double ex[12][12], ml[12][12], mll[12][12];
   const double r[3] = {rho, 0.0, z2 - z1};

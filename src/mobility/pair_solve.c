@@ -737,20 +737,20 @@ static int split_rhs(ewdls_pair_workspace *ws, const pair_index *ix, pair_hcache
 int pair_friction_split(ewdls_pair_workspace *ws, int wall, double z1, double z2, double rho, int Llow,
                         double dzeta[12][12], double one[12][12], double dzeta_low[12][12], double one_low[12][12]) {
   int s;
-  if (Llow && (!wall || !dzeta_low))
-    return ewdls_status_set(EWDLS_EINVAL, "pair solve: the embedded order needs the wall and its output");
+  if ((Llow || one) && !wall)
+    return ewdls_status_set(EWDLS_EINVAL, "pair solve: the embedded order and the one-sphere frictions need the wall");
+  if (Llow && !dzeta_low) return ewdls_status_set(EWDLS_EINVAL, "pair solve: the embedded order needs its output");
   if (Llow && (s = embed_prepare(ws, Llow))) return s;
   gsl_matrix_view Av[2], Bv[2], Asv[2], Bsv[2];
   const double z[2] = {z1, z2};
   if (!wall) {
     /* on the line of centres (m <= 1), then rotated as free_pair */
     const double Rl[2][3] = {{0, 0, 0}, {0, 0, hypot(rho, z2 - z1)}};
-    double dl[12][12], ol[12][12];
-    if ((s = assemble(ws, &ws->axi, 2, Rl, 0, Av, Bv)) || (s = split_rhs(ws, &ws->axi, NULL, z, Av, Bv, one ? ol : NULL)) ||
+    double dl[12][12];
+    if ((s = assemble(ws, &ws->axi, 2, Rl, 0, Av, Bv)) || (s = split_rhs(ws, &ws->axi, NULL, z, Av, Bv, NULL)) ||
         (s = solve_system(ws, &ws->axi, 2, Av, Bv, dl)))
       return s;
     rotate_friction(z1, z2, rho, (const double(*)[12])dl, dzeta);
-    if (one) memcpy(one, ol, sizeof ol); /* Stokes' drag: invariant under the rotation */
     return EWDLS_SUCCESS;
   }
   const double R[2][3] = {{0, 0, z1}, {rho, 0, z2}};
