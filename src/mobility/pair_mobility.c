@@ -98,24 +98,31 @@ typedef struct {
   double zeta0[12][12], mu0[12][12], dzeta[12][12];
 } pair_parts;
 
-/* Invert the symmetric positive definite 6x6 block b of z0 into the same block of m0. */
-static int invert_block(const double z0[12][12], int b, double m0[12][12]) {
-  double a[36];
+/* zm[0..35] = the 6x6 src (row-major, stride ld) symmetrised, zm[36..71] its inverse (Cholesky). */
+static int one_sphere(const double *src, size_t ld, double zm[72]) {
   for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) a[6 * i + j] = z0[6 * b + i][6 * b + j];
-  gsl_matrix_view M = gsl_matrix_view_array(a, 6, 6);
+    for (int j = 0; j < 6; j++) zm[6 * i + j] = zm[36 + 6 * i + j] = 0.5 * (src[i * ld + j] + src[j * ld + i]);
+  gsl_matrix_view M = gsl_matrix_view_array(zm + 36, 6, 6);
   if (EWDLS_GSL(gsl_linalg_cholesky_decomp1(&M.matrix)) || EWDLS_GSL(gsl_linalg_cholesky_invert(&M.matrix)))
     return ewdls_status_set(EWDLS_EFAILED, "pair mobility: one-sphere friction not positive definite");
-  for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) m0[6 * b + i][6 * b + j] = a[6 * i + j];
   return EWDLS_SUCCESS;
 }
 
-/* Block b of zeta0 symmetrised from src (6x6, row-major with stride ld) and its inverse. */
-static int put_one(pair_parts *p, int b, const double *src, size_t ld) {
+/* Block b of zeta0 and mu0 of p from zm (one_sphere's layout). */
+static void put_block(pair_parts *p, int b, const double zm[72]) {
   for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) p->zeta0[6 * b + i][6 * b + j] = 0.5 * (src[i * ld + j] + src[j * ld + i]);
-  return invert_block((const double(*)[12])p->zeta0, b, p->mu0);
+    for (int j = 0; j < 6; j++) {
+      p->zeta0[6 * b + i][6 * b + j] = zm[6 * i + j];
+      p->mu0[6 * b + i][6 * b + j] = zm[36 + 6 * i + j];
+    }
+}
+
+/* Block b of p and pl (may be NULL) from the one-sphere friction src (stride ld). */
+static int put_one(pair_parts *p, int b, const double *src, size_t ld) {
+  double zm[72];
+  int s = one_sphere(src, ld, zm);
+  if (!s) put_block(p, b, zm);
+  return s;
 }
 
 /* zeta0 of the sphere at height z: the exact one-sphere friction (ewdls_wall.h), kept by height
@@ -123,26 +130,15 @@ static int put_one(pair_parts *p, int b, const double *src, size_t ld) {
 static int put_exact(ewdls_pair_workspace *ws, double z, int b, pair_parts *p, pair_parts *pl) {
   double *c = pair_hcache_find(&ws->wall_exact, z);
   if (!c) {
-    double we[6][6];
-    pair_parts t;
+    double we[6][6], zm[72];
     int s;
-    if ((s = wall_exact(z, -1.0, we)) || (s = put_one(&t, 0, &we[0][0], 6))) return s;
+    if ((s = wall_exact(z, -1.0, we)) || (s = one_sphere(&we[0][0], 6, zm))) return s;
     if (!(c = pair_hcache_slot(&ws->wall_exact, z)))
       return ewdls_status_set(EWDLS_ENOMEM, "pair: out of memory (height cache)");
-    for (int i = 0; i < 6; i++)
-      for (int j = 0; j < 6; j++) {
-        c[6 * i + j] = t.zeta0[i][j];
-        c[36 + 6 * i + j] = t.mu0[i][j];
-      }
+    memcpy(c, zm, sizeof zm);
   }
-  pair_parts *q[2] = {p, pl};
-  for (int k = 0; k < 2; k++)
-    if (q[k])
-      for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) {
-          q[k]->zeta0[6 * b + i][6 * b + j] = c[6 * i + j];
-          q[k]->mu0[6 * b + i][6 * b + j] = c[36 + 6 * i + j];
-        }
+  put_block(p, b, c);
+  if (pl) put_block(pl, b, c);
   return EWDLS_SUCCESS;
 }
 
