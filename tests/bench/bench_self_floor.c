@@ -30,16 +30,18 @@
 /* OpenBLAS, when it is the CBLAS: one BLAS thread, as in ewdls-gen (gen/main.c). */
 extern void openblas_set_num_threads(int) __attribute__((weak));
 
-/* Delta_par, Delta_perp of rule rl at order 8 (low = 0) or at the embedded order 6 (low = 1),
- * from dmu11 (direct = 1) or from mu11 - f (direct = 0). */
+/* Delta_par, Delta_perp of rule rl at the order of ws (low = 0: ewdls_pair_mobility, which is
+ * bitwise the order-L result of the embedded solve) or at its embedded order 6 (low = 1), from
+ * dmu11 (direct = 1) or from mu11 - f (direct = 0); wmax (may be NULL): the largest weight. */
 static int reduce(ewdls_pair_workspace *ws, const ewdls_self_rule *rl, int low, int direct, double fpa, double fpe,
                   double *dpar, double *dperp, double *wmax) {
   double *g = malloc(2 * rl->n * sizeof *g);
   if (!g) return 1;
-  *wmax = 0.0;
+  if (wmax) *wmax = 0.0;
   for (size_t j = 0; j < rl->n; j++) {
     ewdls_pair_result r, rl6;
-    if (ewdls_pair_mobility_embedded(ws, rl->z1, rl->z2[j], rl->rho[j], NULL, 6, &r, &rl6)) {
+    if (low ? ewdls_pair_mobility_embedded(ws, rl->z1, rl->z2[j], rl->rho[j], NULL, 6, &r, &rl6)
+            : ewdls_pair_mobility(ws, rl->z1, rl->z2[j], rl->rho[j], NULL, &r)) {
       free(g);
       return 1;
     }
@@ -48,25 +50,7 @@ static int reduce(ewdls_pair_workspace *ws, const ewdls_self_rule *rl, int low, 
     const double fa = direct ? 0.0 : fpa, fe = direct ? 0.0 : fpe;
     g[j] = 0.5 * (m[0][0] + m[1][1]) - fa; /* the integrands of gen/stage_self.c */
     g[rl->n + j] = m[2][2] - fe;
-    if (fabs(rl->w[j]) > *wmax) *wmax = fabs(rl->w[j]);
-  }
-  ewdls_self_reduce(rl, g, g + rl->n, dpar, dperp);
-  free(g);
-  return 0;
-}
-
-/* Delta_par, Delta_perp of rule rl from dmu11 of separate solves with workspace w (its order). */
-static int reduce_separate(ewdls_pair_workspace *w, const ewdls_self_rule *rl, double *dpar, double *dperp) {
-  double *g = malloc(2 * rl->n * sizeof *g);
-  if (!g) return 1;
-  for (size_t j = 0; j < rl->n; j++) {
-    ewdls_pair_result r;
-    if (ewdls_pair_mobility(w, rl->z1, rl->z2[j], rl->rho[j], NULL, &r)) {
-      free(g);
-      return 1;
-    }
-    g[j] = 0.5 * (r.dmu11[0][0] + r.dmu11[1][1]);
-    g[rl->n + j] = r.dmu11[2][2];
+    if (wmax && fabs(rl->w[j]) > *wmax) *wmax = fabs(rl->w[j]);
   }
   ewdls_self_reduce(rl, g, g + rl->n, dpar, dperp);
   free(g);
@@ -131,13 +115,14 @@ int main(int argc, char **argv) {
    * (the generator's estimate), a separate order-6 solve on its own grid (the estimator before
    * solver v3), and the actual error of order 8 against separate orders 10, 12, 16. */
   {
-    double c8[2], c6[2], w3;
-    if (reduce_separate(ws, rc, &c8[0], &c8[1]) || reduce(ws, rc, 1, 1, 0.0, 0.0, &c6[0], &c6[1], &w3)) return 1;
+    double c8[2], c6[2];
+    if (reduce(ws, rc, 0, 1, 0.0, 0.0, &c8[0], &c8[1], NULL) || reduce(ws, rc, 1, 1, 0.0, 0.0, &c6[0], &c6[1], NULL))
+      return 1;
     const int ord[4] = {6, 10, 12, 16};
     double so[4][2];
     for (int k = 0; k < 4; k++) {
       ewdls_pair_workspace *w = NULL;
-      if (ewdls_pair_workspace_alloc(ord[k], &w) || reduce_separate(w, rc, &so[k][0], &so[k][1])) return 1;
+      if (ewdls_pair_workspace_alloc(ord[k], &w) || reduce(w, rc, 0, 1, 0.0, 0.0, &so[k][0], &so[k][1], NULL)) return 1;
       ewdls_pair_workspace_free(w);
     }
     printf("\ncoarse rule, |Delta(8) - Delta(L)|: %10s %10s %10s %10s %10s\n", "L=6 emb", "L=6", "L=10", "L=12", "L=16");
