@@ -140,15 +140,20 @@ int main(void) {
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) err = fmax(err, fabs(r.dmu11[a][b] - want[a][b]));
       const double tol = fmax(1e-12 * maxabs33((const double(*)[3])want), 1e-14 / (s * s));
+      /* the measured size, quoted in docs/derivations/pair.md §10 */
+      printf("no wall, s = %6g: |dmu11 - far field| = %.2e of %.2e, s^2 x error = %.2e\n", s, err,
+             maxabs33((const double(*)[3])want), s * s * err);
       EWDLS_CHECK(err <= tol, "s = %g: |dmu11 - exact far field| = %.2e of %.2e (tolerance %.2e)", s, err,
                   maxabs33((const double(*)[3])want), tol);
     }
   }
 
   /* 3. With the wall, far from the neighbour: two orders agree, and the exchange symmetry.
-   * The true order step is ~1e-20 at these distances (tests/bench/bench_self_floor); the
-   * tolerance 1e-9 relative stands for rounding relative to dmu (~1e-15) with margin, and is
-   * still 1e3 .. 1e6 below what a subtraction of O(1) numbers would leave. */
+   * The true order step is ~1e-20 at these distances (tests/bench/bench_self_floor); what the
+   * two solves differ by is their rounding, ~1e-16/s^2 absolute (section 2), measured here at
+   * 2e-12 .. 5e-11 of dmu11 = 2e-13 .. 9e-11 (printed).  The tolerance 1e-9 relative leaves
+   * a margin of 20 over that, while ~1e-16 absolute, what a subtraction of O(1) numbers
+   * leaves, is 1e3 .. 4e5 times the tolerance here. */
   {
     const double z1 = 201.0, pos[4][2] = {{150.0, 380.0}, {-120.0, 900.0}, {600.0, 1300.0}, {30.0, 500.0}};
     for (int i = 0; i < 4; i++) {
@@ -160,6 +165,8 @@ int main(void) {
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) d = fmax(d, fabs(r8.dmu11[a][b] - r10.dmu11[a][b]));
       const double scale = maxabs33((const double(*)[3])r10.dmu11);
+      printf("wall, z1 = 201, z2 = %g, rho = %g: |dmu11| = %.2e, |dmu11(8) - dmu11(10)| / |dmu11| = %.2e\n", z2, rho,
+             scale, scale > 0.0 ? d / scale : 0.0);
       EWDLS_CHECK(scale > 0.0 && d <= 1e-9 * scale, "z2 = %g, rho = %g: |dmu11(8) - dmu11(10)| = %.2e of %.2e", z2, rho, d,
                   scale);
       /* exchange: sphere 2 at the origin's height z2, sphere 1 at rho; the x -> -x mirror P
