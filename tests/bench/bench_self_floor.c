@@ -110,7 +110,10 @@ int main(int argc, char **argv) {
     printf("%12s %6s %18.10f %12.2e %12.2e\n", name, "par", f[0], fabs(f[0] - c8[0]), fabs(c8[0] - c6[0]));
     printf("%12s %6s %18.10f %12.2e %12.2e\n", name, "perp", f[1], fabs(f[1] - c8[1]), fabs(c8[1] - c6[1]));
   }
-  printf("largest rule weight %.2e\n", wmax);
+  /* the sum of the weights: what a per-height constant in the integrand is multiplied by */
+  double wsum = 0.0;
+  for (size_t j = 0; j < rf->n; j++) wsum += rf->w[j];
+  printf("largest rule weight %.2e, sum of the fine rule's weights %.2e\n", wmax, wsum);
   /* 3. The truncation term against separate solves on the coarse rule: the embedded order 6
    * (the generator's estimate), a separate order-6 solve on its own grid (the estimator before
    * solver v3), and the actual error of order 8 against separate orders 10, 12, 16. */
